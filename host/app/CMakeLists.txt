@@ -40,6 +40,7 @@ wmaze_warnings(wmaze)
 # The camera and vision subcommands (render, vision, vision calibrate) in their own library.
 add_library(wmaze_app_vision STATIC
   vision_app.cpp
+  camera_perception.cpp
   cmd_render.cpp
   cmd_vision.cpp)
 target_include_directories(wmaze_app_vision PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/host ${PROJECT_SOURCE_DIR})

@@ -3,6 +3,9 @@
 #include <memory>
 
 #include "device_run.hpp"
+#include "io/camera_source.hpp"
+#include "vision/vision_config.hpp"
+#include "vision_app.hpp"
 #include "experiment/results.hpp"
 #include "progress.hpp"
 #include "robot/link_session.hpp"
@@ -51,10 +54,22 @@ int run_devices(const RunArgs& a, const std::string& label) {
     bar.finish();
     std::cerr << "wmaze " << label << ": " << e.what() << '\n';
     return 1;
+  } catch (const io::CameraError& e) {
+    bar.finish();
+    std::cerr << "wmaze " << label << ": " << e.what() << '\n';
+    return 1;
+  } catch (const VisionInputError& e) {
+    bar.finish();
+    std::cerr << "wmaze " << label << ": " << e.what() << '\n';
+    return 2;
+  } catch (const vision::VisionConfigError& e) {
+    bar.finish();
+    std::cerr << "wmaze " << label << ": " << e.what() << '\n';
+    return 2;
   }
   bar.finish();
   nlohmann::json extra = run_extra(a.run, p);
-  extra["devices"] = {{"pioneer", a.devices.pioneer}, {"ir", a.devices.ir}, {"camera", a.devices.camera},
+  extra["devices"] = {{"pioneer", a.devices.pioneer}, {"ir", a.devices.ir}, {"camera", a.devices.camera}, {"perception", r.perception},
                       {"robot_s", r.robot_s},         {"wall_s", r.wall_s}, {"lab_timing", a.devices.lab_timing}};
   experiment::write_run_folder(folder, r.run.config, r.run.result, extra);
   print_device_run(a.run, p, r, a.json, folder.string(), std::cout);

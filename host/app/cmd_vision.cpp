@@ -4,6 +4,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <optional>
 #include <opencv2/imgcodecs.hpp>
@@ -13,6 +14,7 @@
 #include "io/dc1394_camera.hpp"
 #include "io/file_camera.hpp"
 #include "io/function_camera.hpp"
+#include "io/sim_socket_camera.hpp"
 #include "io/stop_signal.hpp"
 #include "sim/world/render.hpp"
 #include "vision/calibration.hpp"
@@ -20,6 +22,7 @@
 #include "vision/overlay.hpp"
 #include "vision/panel_pipeline.hpp"
 #include "vision/vision_config.hpp"
+#include "camera_perception.hpp"
 #include "vision_app.hpp"
 #include "vision_commands.hpp"
 
@@ -87,7 +90,23 @@ int run_cameras(const VisionOptions& o) {
   if (o.calibrations.size() > 1 && o.calibrations.size() != o.cameras.size()) {
     throw VisionInputError("--calibration: give one file for all cameras or one per --camera (" + std::to_string(o.cameras.size()) + ")");
   }
-  const vision::VisionConfig config = config_for(o.config);
+  std::map<std::string, std::shared_ptr<io::SimImageLink>> links;  // sim:PATH, one connection per simulator
+  std::map<std::string, int> link_cameras;
+  // Without --config, the rendered scenario's shipped config (scenarios/vision/NAME.toml), else the lab's.
+  std::string rendered_scenario = "lab";
+  for (const std::string& c : o.cameras) {
+    if (c == "sim:local") {
+      rendered_scenario = o.scenario;
+      break;
+    }
+    if (c.rfind("sim:", 0) == 0 && c.size() > 4) {
+      auto link = std::make_shared<io::SimImageLink>(c);
+      rendered_scenario = link->scenario();
+      links[c.substr(4)] = std::move(link);
+      break;
+    }
+  }
+  const vision::VisionConfig config = o.config.empty() ? vision_config_for("", rendered_scenario) : config_for(o.config);
   std::vector<std::unique_ptr<io::CameraSource>> sources;
   std::vector<std::unique_ptr<vision::PanelPipeline>> pipelines;
   std::shared_ptr<world::Renderer> renderer;  // for sim:local, shared by its cameras
@@ -110,8 +129,13 @@ int run_cameras(const VisionOptions& o) {
         break;
       case io::CameraSpec::Kind::kSim: {
         if (spec.argument != "local") {
-          throw VisionInputError("--camera sim:" + spec.argument +
-                                 ": frames over a socket come with wmaze-sim's camera channel; this build renders in-process: sim:local");
+          // wmaze-sim's socket: each --camera sim:PATH takes the next camera of that simulator.
+          auto& link = links[spec.argument];
+          if (!link) link = std::make_shared<io::SimImageLink>(o.cameras[i]);
+          const int cam = link_cameras[spec.argument]++;
+          sources.push_back(std::make_unique<io::SimSocketCamera>(link, cam));
+          if (!cal) cal = calibration_of(link->cameras()[static_cast<std::size_t>(cam)]);
+          break;
         }
         if (!renderer) {
           world::Scenario scenario = world::load_scenario(scenario_file(o.scenario));
@@ -344,13 +368,16 @@ void add_vision_command(CLI::App& app, std::function<int()>& run) {
   cmd->add_option("--calibration", o->calibrations,
                   "Calibration file(s) (OpenCV YAML/JSON): one for all images or one per image; default IMAGE.yml beside each image");
   cmd->add_option("--fov", o->fov_deg, "Without a calibration: an ideal pinhole with this horizontal field of view (degrees)");
-  cmd->add_option("--config", o->config, "Vision config (TOML); default scenarios/vision/lab.toml");
+  cmd->add_option("--config", o->config,
+                  "Vision config (TOML); default scenarios/vision/lab.toml (with --camera sim:..., the rendered scenario's "
+                  "scenarios/vision/NAME.toml when there is one)");
   cmd->add_option("--truth", o->truth, "Ground truth from `wmaze render` (truth.json): print and draw it beside the panels found");
   cmd->add_option("--overlay-dir", o->overlay_dir, "Where the IMAGE_overlay.png files go (default: beside each image)");
   cmd->add_flag("--no-overlay", o->no_overlay, "Write no overlay images");
   cmd->add_flag("--json", o->json, "Machine-readable output");
   cmd->add_option("--camera", o->cameras,
-                  "Camera source instead of IMAGEs (repeat for a pair): dc1394[:GUID|:INDEX], files:DIR, files:VIDEO, sim:local");
+                  "Camera source instead of IMAGEs (repeat for a pair): dc1394[:GUID|:INDEX], files:DIR, files:VIDEO, sim:local "
+                  "(rendered in-process) or sim:PATH (wmaze-sim's camera socket; each repeat takes its next camera)");
   cmd->add_option("--frames", o->frames, "With --camera: frames to process (Ctrl-C stops early)")->capture_default_str();
   cmd->add_option("--scenario", o->scenario, "With --camera sim:local: the scenario rendered")->capture_default_str();
   cmd->add_option("--pose", o->pose, "With --camera sim:local: pose X,Y,THETA (m, m, deg)")->capture_default_str();

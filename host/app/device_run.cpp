@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <iostream>
 
+#include "camera_perception.hpp"
 #include "io/sim_camera.hpp"
 #include "io/usb_devices.hpp"
 #include "report.hpp"
@@ -20,6 +21,10 @@ void add_device_options(CLI::App& cmd, DeviceOptions& d, bool with_paths) {
     cmd.add_option("--ir", d.ir, "IR-board serial port: a tty path or VID:PID[/SERIAL]")->required();
     cmd.add_option("--camera", d.camera, "Camera source: sim:PATH (wmaze-sim's camera socket)")->required();
   }
+  cmd.add_flag("--vision", d.vision,
+               "Perceive through the simulator's rendered camera images and the §3.4 panel pipeline instead of its "
+               "blob-finder vector");
+  cmd.add_option("--vision-config", d.vision_config, "With --vision: the pipeline's settings (default scenarios/vision/SCENARIO.toml)");
   cmd.add_option("--baud", d.baud, "Serial line rate of both devices")->default_val(9600);
   cmd.add_flag("--radio-preamble", d.radio_preamble, "Write ARIA's radio-modem string WMS2\\r before the handshake");
   cmd.add_flag("--lab-timing", d.lab_timing, "Do not stop between actions (thesis §3.2.2.1)");
@@ -75,9 +80,16 @@ DeviceRunResult run_on_devices(const RunOptions& o, const Prepared& p, const Dev
   robot::ArcosClient arcos(io, ao);
   robot::IrClient ir(io, iro);
   io::SimCamera camera(io);
+  std::unique_ptr<PipelinePerception> pipeline;
+  if (d.vision) {
+    pipeline = sim_socket_perception(d.camera, vision_config_for(d.vision_config, s.name), s.name, s.perception_size());
+  } else {
+    camera.connect(d.camera);
+  }
   arcos.connect(resolve(d.pioneer, "pioneer"));
   ir.connect(resolve(d.ir, "ir"));
-  camera.connect(d.camera);
+  robot::PioneerRobot::Camera perceive = [&camera] { return camera.frame(); };
+  if (pipeline) perceive = [&pipeline] { return pipeline->perceive(); };
 
   robot::PioneerOptions po;
   for (const world::Action& a : s.actions) po.actions.push_back({a.speed_mps, a.turn_rate_rps});
@@ -86,7 +98,7 @@ DeviceRunResult run_on_devices(const RunOptions& o, const Prepared& p, const Dev
   po.avoidance.trigger_m = d.avoid_trigger_m;
   po.avoidance.away_rad = s.avoidance.away_rad;
   po.position_fix = d.position_fix == "sim" ? robot::PositionFix::kSimSetPose : robot::PositionFix::kNone;
-  robot::PioneerRobot pioneer(arcos, ir, [&camera] { return camera.frame(); }, s.perception_size(), po);
+  robot::PioneerRobot pioneer(arcos, ir, perceive, s.perception_size(), po);
 
   DeviceRunResult r;
   r.pioneer_identity = arcos.identity().name + " (" + arcos.identity().robot_class + " " + arcos.identity().subclass + ")";
@@ -110,6 +122,8 @@ DeviceRunResult run_on_devices(const RunOptions& o, const Prepared& p, const Dev
   r.pioneer = arcos.stats();
   r.ir = ir.stats();
   r.ir_recovered = ir.state().recovered;
+  r.perception = pipeline ? "rendered images -> panel pipeline (" + pipeline->config().source + ")" : "blob-finder vector";
+  r.camera_frames = pipeline ? pipeline->perceptions() : camera.frames();
   arcos.vel(0.0);
   arcos.rvel(0.0);
   arcos.disconnect();
@@ -139,6 +153,8 @@ void print_device_run(const RunOptions& o, const Prepared& p, const DeviceRunRes
                         {"pioneer", link_json(r.pioneer)},
                         {"ir", link_json(r.ir)},
                         {"ir_recovered", r.ir_recovered},
+                        {"perception", r.perception},
+                        {"camera_frames", r.camera_frames},
                         {"geometric_floor", floor_json(p.scenario.scenario)},
                         {"run_folder", folder}};
     if (r.run.untrained) j["untrained"] = experiment::to_json(*r.run.untrained);
@@ -161,6 +177,7 @@ void print_device_run(const RunOptions& o, const Prepared& p, const DeviceRunRes
                 static_cast<unsigned long long>(r.ir.rejected_bytes), static_cast<unsigned long long>(r.reconnects),
                 static_cast<unsigned long long>(r.ir_recovered));
   out << line;
+  out << "  camera: " << r.perception << ", " << r.camera_frames << " perceptions\n";
   std::snprintf(line, sizeof line, "\n  evaluation (%d episodes%s)   moves, mean [95%% CI]   not found   trials solving all\n",
                 o.evaluation, o.trials > 1 ? " per trial" : "");
   out << line;

@@ -15,6 +15,8 @@ struct DeviceOptions {
   std::string pioneer;  // tty path or VID:PID[/SERIAL]
   std::string ir;
   std::string camera;   // sim:PATH (wmaze-sim's socket)
+  bool vision = false;  // perceive through the simulator's rendered images and the §3.4 pipeline ('I'), not 'F'
+  std::string vision_config;  // with vision: the pipeline's settings (default scenarios/vision/SCENARIO.toml)
   unsigned baud = 9600;
   bool radio_preamble = false;  // ARIA's "WMS2\r" before SYNC0
   bool lab_timing = false;      // §3.2.2.1: do not stop between actions
@@ -32,6 +34,8 @@ struct DeviceRunResult {
   std::uint64_t steps = 0, avoidances = 0, reconnects = 0;
   robot::LinkStats pioneer, ir;
   std::uint64_t ir_recovered = 0;  // detections seen only through the IRSTATUS level
+  std::string perception;  // what the vectors came from
+  std::uint64_t camera_frames = 0;  // perceptions fetched from the camera (image sets with vision)
   std::string pioneer_identity, ir_identity;
 };
 

@@ -13,6 +13,9 @@ namespace wmaze::io {
 
 namespace {
 constexpr std::uint32_t kMaxValues = 4096;
+constexpr std::uint32_t kMaxCameras = 16;
+constexpr std::uint32_t kMaxSide = 8192;
+constexpr std::uint32_t kMaxText = 1U << 20;
 
 std::string socket_path(const std::string& spec) {
   for (const char* prefix : {"sim:", "unix:"}) {
@@ -55,6 +58,63 @@ std::vector<float> SimCamera::frame() {
   }
   ++frames_;
   return out;
+}
+
+void SimCamera::request(char what) {
+  std::error_code ec;
+  const std::array<std::uint8_t, 1> byte{static_cast<std::uint8_t>(what)};
+  asio::write(socket_, asio::buffer(byte), ec);
+  if (ec) throw IoError("camera " + path_ + ": " + ec.message());
+}
+
+std::uint32_t SimCamera::read_u32() {
+  std::error_code ec;
+  std::array<std::uint8_t, 4> b{};
+  asio::read(socket_, asio::buffer(b), ec);
+  if (ec) throw IoError("camera " + path_ + ": " + ec.message());
+  return static_cast<std::uint32_t>(b[0]) | static_cast<std::uint32_t>(b[1]) << 8 | static_cast<std::uint32_t>(b[2]) << 16 |
+         static_cast<std::uint32_t>(b[3]) << 24;
+}
+
+SimImages SimCamera::images() {
+  request('I');
+  SimImages s;
+  s.cameras = read_u32();
+  s.width = read_u32();
+  s.height = read_u32();
+  s.format = read_u32();
+  const std::uint32_t lo = read_u32();
+  const std::uint32_t hi = read_u32();
+  s.frame = static_cast<std::uint64_t>(hi) << 32 | lo;
+  std::error_code ec;
+  if (s.cameras == 0) {  // the simulator cannot render: a message instead of images
+    const std::uint32_t n = read_u32();
+    if (n > kMaxText) throw IoError("camera " + path_ + ": no images, and a message of " + std::to_string(n) + " bytes");
+    std::string text(n, '\0');
+    asio::read(socket_, asio::buffer(text), ec);
+    if (ec) throw IoError("camera " + path_ + ": " + ec.message());
+    throw IoError("camera " + path_ + ": the simulator renders no images: " + text);
+  }
+  if (s.cameras > kMaxCameras || s.width == 0 || s.height == 0 || s.width > kMaxSide || s.height > kMaxSide || s.format != 1) {
+    throw IoError("camera " + path_ + ": bad image header (" + std::to_string(s.cameras) + " cameras, " + std::to_string(s.width) +
+                  " x " + std::to_string(s.height) + ", format " + std::to_string(s.format) + ")");
+  }
+  s.pixels.resize(std::size_t{s.cameras} * s.width * s.height * 3);
+  asio::read(socket_, asio::buffer(s.pixels), ec);
+  if (ec) throw IoError("camera " + path_ + ": " + ec.message());
+  ++frames_;
+  return s;
+}
+
+std::string SimCamera::camera_info() {
+  request('C');
+  const std::uint32_t n = read_u32();
+  if (n > kMaxText) throw IoError("camera " + path_ + ": camera info of " + std::to_string(n) + " bytes");
+  std::string text(n, '\0');
+  std::error_code ec;
+  asio::read(socket_, asio::buffer(text), ec);
+  if (ec) throw IoError("camera " + path_ + ": " + ec.message());
+  return text;
 }
 
 }  // namespace wmaze::io

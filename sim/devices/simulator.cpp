@@ -90,6 +90,7 @@ Device parse_device(const std::string& s) {
 
 Simulator::Simulator(SimOptions options) : options_(std::move(options)), finder_(options_.scenario) {
   body_ = std::make_unique<RobotBody>(options_.scenario, options_.body);
+  camera_server_ = std::make_unique<CameraServer>(options_.scenario, options_.body.noise_seed);
   ir_inputs_ = std::make_unique<RobotBody::IrInputs>(*body_);
   for (int i = 0; i < kDeviceCount; ++i) {
     ports_[static_cast<std::size_t>(i)].uart =
@@ -261,6 +262,7 @@ std::string Simulator::control(const std::string& line) {
       j["watchdog_tripped"] = server_->watchdog_tripped();
       j["sips"] = server_->sips_sent();
       j["camera_frames"] = frames_served_;
+      j["camera_images"] = camera_server_->images_served();
       for (Device d : {Device::kPioneer, Device::kIr}) {
         const DeviceCounters c = counters(d);
         j[device_name(d)] = {{"bytes_in", c.bytes_in},          {"bytes_out", c.bytes_out},
@@ -301,17 +303,8 @@ void Simulator::serve_camera(Client& c) {
     }
     if (n < 0) return;
     for (ssize_t i = 0; i < n; ++i) {
-      if (buf[static_cast<std::size_t>(i)] != 'F') continue;
-      std::vector<float> v(static_cast<std::size_t>(finder_.size()));
-      finder_.perceive(body_->pose(), v.data());
-      std::vector<std::uint8_t> out(4 + 4 * v.size());
-      const auto count = static_cast<std::uint32_t>(v.size());
-      for (int b = 0; b < 4; ++b) out[static_cast<std::size_t>(b)] = static_cast<std::uint8_t>(count >> (8 * b));
-      for (std::size_t k = 0; k < v.size(); ++k) {
-        std::uint32_t bits;
-        std::memcpy(&bits, &v[k], 4);
-        for (int b = 0; b < 4; ++b) out[4 + 4 * k + static_cast<std::size_t>(b)] = static_cast<std::uint8_t>(bits >> (8 * b));
-      }
+      std::vector<std::uint8_t> out;
+      if (!camera_server_->answer(buf[static_cast<std::size_t>(i)], body_->pose(), out)) continue;
       write_all(c.fd, out.data(), out.size());
       ++frames_served_;
     }

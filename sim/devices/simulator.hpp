@@ -13,6 +13,7 @@
 #include "firmware/core/arcos/server.hpp"
 #include "firmware/core/ir/board.hpp"
 #include "firmware/ports/host/fd_uart.hpp"
+#include "sim/devices/camera_server.hpp"
 #include "sim/devices/device_uart.hpp"
 #include "sim/devices/pty.hpp"
 #include "sim/devices/robot_body.hpp"
@@ -114,6 +115,7 @@ class Simulator {
   std::unique_ptr<firmware::arcos::Server> server_;
   std::unique_ptr<firmware::ir::Board> board_;
   world::BlobFinder finder_;
+  std::unique_ptr<CameraServer> camera_server_;  // the camera socket's answers (F, I, C)
   std::uint32_t now_ms_ = 0;
   std::string dir_;
   bool own_dir_ = false;

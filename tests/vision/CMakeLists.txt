@@ -23,3 +23,17 @@ add_executable(bench_vision bench_vision.cpp)
 target_link_libraries(bench_vision PRIVATE wmaze_render wmaze_vision benchmark::benchmark)
 target_compile_definitions(bench_vision PRIVATE WMAZE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 wmaze_warnings(bench_vision)
+
+# wmaze-sim's rendered cameras over its socket, and a short lab run through the ptys with --vision.
+if(TARGET wmaze-sim AND TARGET wmaze_app)
+  add_executable(vision_sil_test sim_socket_test.cpp)
+  target_link_libraries(vision_sil_test PRIVATE wmaze_app wmaze_render wmaze_vision wmaze_camera GTest::gtest)
+  target_compile_definitions(vision_sil_test PRIVATE
+    WMAZE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    WMAZE_SIM_PROGRAM="$<TARGET_FILE:wmaze-sim>"
+    WMAZE_TEST_CACHE_DIR="${PROJECT_BINARY_DIR}/cache")
+  add_dependencies(vision_sil_test wmaze-sim)
+  wmaze_warnings(vision_sil_test)
+  add_test(NAME vision_sil COMMAND vision_sil_test)
+  set_tests_properties(vision_sil PROPERTIES TIMEOUT 180)
+endif()

@@ -1,6 +1,6 @@
 // sim::RobotBody: the simulated P3-DX in sim/world's arena, seen by the firmware cores through their HAL:
 // wheels (hal::Drive), encoders, the sonar ring (ray casts with a beam width), the four IR sensors, and the
-// MobileSim commands SIM_SET_POSE / SIM_RESET / SIM_STAT (arcos::SimHook).
+// MobileSim commands SIM_SET_POSE / SIM_RESET / SIM_STAT (arcos::SimHook; the server zeroes the odometry on SIM_RESET).
 #pragma once
 
 #include <array>

@@ -21,3 +21,15 @@ if(TARGET wmaze-sim AND TARGET wmaze_app)
   add_test(NAME sil_sim_test COMMAND sil_sim_test)
   set_tests_properties(sil_sim_test PROPERTIES TIMEOUT 300)
 endif()
+
+if(TARGET wmaze-sim AND TARGET wmaze_app)
+  add_executable(sil_position_test position_test.cpp sim_test_main.cpp)
+  target_link_libraries(sil_position_test PRIVATE wmaze_app GTest::gtest)
+  target_compile_definitions(sil_position_test PRIVATE
+    WMAZE_SIM_PROGRAM="$<TARGET_FILE:wmaze-sim>"
+    WMAZE_TEST_CACHE_DIR="${PROJECT_BINARY_DIR}/cache")
+  add_dependencies(sil_position_test wmaze-sim)
+  wmaze_warnings(sil_position_test)
+  add_test(NAME sil_position_test COMMAND sil_position_test)
+  set_tests_properties(sil_position_test PROPERTIES TIMEOUT 300)
+endif()

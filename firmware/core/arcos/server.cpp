@@ -141,6 +141,14 @@ void Server::on_command(const link::Command& c, std::uint32_t) {
       break;
     }
     case cmd::kAdSel: adsel_ = static_cast<std::uint8_t>(arg & 0xFF); break;
+    case cmd::kSimReset:
+      // MobileSim: the board's hook puts the body back at its start, and the odometry restarts at 0, 0, 0
+      // (ARCOS.md §3). Without a simulator board a real ARCOS ignores it, and so does this one.
+      if (sim_hook_ != nullptr) {
+        sim_hook_->command(c, link_);
+        odometry_.reset_pose();
+      }
+      break;
     default:
       if (c.id >= cmd::kRotKp && c.id <= cmd::kTransKi) {
         pid_[static_cast<std::size_t>(c.id - cmd::kRotKp)] = clamp_u16(arg, 0xFFFF);

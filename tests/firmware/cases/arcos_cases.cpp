@@ -589,6 +589,47 @@ void sim_commands_reach_the_board_hook(Checker& t) {
   FW_EXPECT_EQ(t, client.rec.count(0x62), 1);
 }
 
+void sim_reset_through_a_hook_zeroes_the_odometry(Checker& t) {
+  TestUart uart;
+  host::PlainDrive drive;
+  host::PlainEncoders encoders;
+  host::PlainSonar sonar{16};
+  RecordingHook hook;
+  arcos::Server server({uart, drive, encoders, sonar}, arcos::kP3dxIdentity, &hook);
+  Client client(uart);
+  std::uint32_t now = 0;
+  for (std::uint8_t id = 0; id < 3; ++id) client.send(id);
+  client.send_int(1, 1);
+  // Both wheels 100 mm apart and turned: the odometry leaves 0, 0, 0.
+  std::int32_t left = 0, right = 0;
+  for (int i = 0; i < 100; ++i) {
+    left += 64;
+    right += 192;
+    encoders.set({left, right});
+    server.tick(now += 10);
+    client.drain(now);
+  }
+  FW_REQUIRE(t, std::fabs(server.odometry().x_mm()) > 50.0f);
+  FW_REQUIRE(t, std::fabs(server.odometry().heading_rad()) > 0.1f);
+  client.send(cmd::kSimReset);
+  for (int i = 0; i < 12; ++i) {
+    server.tick(now += 10);
+    client.drain(now);
+  }
+  FW_EXPECT_EQ(t, hook.commands, 1);
+  FW_EXPECT_EQ(t, hook.last_id, cmd::kSimReset);
+  FW_EXPECT_EQ(t, server.odometry().x_mm(), 0.0f);
+  FW_EXPECT_EQ(t, server.odometry().y_mm(), 0.0f);
+  FW_EXPECT_EQ(t, server.odometry().heading_rad(), 0.0f);
+  const Recorded* a = client.rec.last(kSip);
+  FW_REQUIRE(t, a != nullptr);
+  FW_EXPECT_EQ(t, le16(a->data(), kX), 0);
+  FW_EXPECT_EQ(t, le16(a->data(), kY), 0);
+  FW_EXPECT_EQ(t, sle16(a->data(), kTh), 0);
+  // The path length (MOVE's reference) is kept, as SETO keeps it.
+  FW_EXPECT(t, server.odometry().distance_mm() > 50.0f);
+}
+
 }  // namespace
 
 const Case kArcosCases[] = {
@@ -615,6 +656,7 @@ const Case kArcosCases[] = {
     {"bumpstall_and_stall_flags", bumpstall_and_stall_flags},
     {"unknown_and_unsupported_commands_are_silently_acknowledged", unknown_and_unsupported_commands_are_silently_acknowledged},
     {"sim_commands_reach_the_board_hook", sim_commands_reach_the_board_hook},
+    {"sim_reset_through_a_hook_zeroes_the_odometry", sim_reset_through_a_hook_zeroes_the_odometry},
 };
 const std::size_t kArcosCaseCount = sizeof(kArcosCases) / sizeof(kArcosCases[0]);
 

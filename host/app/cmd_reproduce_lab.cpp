@@ -12,6 +12,7 @@
 #include "progress.hpp"
 #include "rendered_robot.hpp"
 #include "report.hpp"
+#include "sim/world/kinematics.hpp"
 #include "sim_robot.hpp"
 #include "vision/vision_config.hpp"
 #include "vision_app.hpp"
@@ -85,8 +86,29 @@ RunResult run_blob_finder(const RunOptions& o, const Prepared& p, bool single_co
 
 std::string per_forty(const experiment::PhaseSummary& s) {
   char buf[48];
-  std::snprintf(buf, sizeof buf, "%.1f/40", s.trials > 0 ? static_cast<double>(s.not_found) / s.trials : 0.0);
+  std::snprintf(buf, sizeof buf, "%.1f/40", s.episodes > 0 ? 40.0 * s.not_found / s.episodes : 0.0);
   return buf;
+}
+
+// The level of a robot that learns nothing: every move uniformly random (epsilon 1, alpha 0), the same starts,
+// start errors, avoidance and move limit, counted over the training phase (evaluation turns exploration off).
+// Perception plays no part, so the blob-finder robot stands in for the cameras.
+RunResult run_random_walk(const RunOptions& base, const Prepared& p, bool single_corner, int episodes_per_trial) {
+  RunOptions o = base;
+  o.alpha = 0.0;
+  o.epsilon = 1.0;
+  o.training = episodes_per_trial;
+  o.evaluation = 1;
+  o.untrained = false;
+  return run_blob_finder(o, p, single_corner);
+}
+
+// The floor over the starts the experiment uses (the first only for the single corner).
+std::string floor_of(const world::Scenario& s, bool single_corner) {
+  if (!single_corner) return floor_text(s);
+  const int moves = world::floor_moves({s.starts[0].x_m, s.starts[0].y_m}, s.platform.centre, s.platform.radius_m,
+                                       world::longest_move_m(s));
+  return std::to_string(moves) + " moves from the one start (no learner does better)";
 }
 
 }  // namespace
@@ -136,6 +158,8 @@ int reproduce_lab(const std::string& id, int trials, const RunOptions& base, con
   const double rendered_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - r0).count();
   const std::int64_t frames = frames_of(variants[0].result.result, static_cast<int>(s.cameras.size()));
   variants.push_back({"blob finder (same robot, no images)", run_blob_finder(o, p, single)});
+  constexpr int kRandomWalkEpisodes = 400;
+  const RunResult walk = run_random_walk(o, p, single, kRandomWalkEpisodes);
   experiment::write_run_folder(folder / "rendered", variants[0].result.config, variants[0].result.result, run_extra(o, p));
   experiment::write_run_folder(folder / "blob-finder", variants[1].result.config, variants[1].result.result, run_extra(o, p));
 
@@ -152,16 +176,23 @@ int reproduce_lab(const std::string& id, int trials, const RunOptions& base, con
   std::snprintf(nb, sizeof nb, "%d/40", thesis.before_not_found);
   std::snprintf(na, sizeof na, "%d/40", thesis.after_not_found);
   std::printf("  %-38s %-24s %-10s   %-24s %-10s\n", "thesis (one run on the real robot)", tb, nb, ta, na);
+  std::printf("  %-38s %-24s %-10s   (%d episodes per trial, every move random)\n", "random walk (learns nothing)",
+              moves_with_ci(*walk.training).c_str(), per_forty(*walk.training).c_str(), kRandomWalkEpisodes);
   const experiment::PhaseSummary& before = *variants[0].result.untrained;
   const experiment::PhaseSummary& after = *variants[0].result.evaluation;
   std::printf("\n  learning (rendered cameras): %.1f -> %.1f moves (%+.1f; thesis %+.1f), not found %s -> %s; the 95%% CIs %s\n",
               before.mean_moves, after.mean_moves, after.mean_moves - before.mean_moves, thesis.after_moves - thesis.before_moves,
               per_forty(before).c_str(), per_forty(after).c_str(),
               after.ci95_high < before.ci95_low ? "are apart (learned)" : "overlap (no clear learning)");
-  std::printf("  geometric floor: %s\n", floor_text(s).c_str());
+  std::printf("  geometric floor: %s\n", floor_of(s, single).c_str());
+  std::printf("  ASSUMPTION: platform at (%.2f, %.2f), radius %.2f m: the thesis gives the lab goal only in Figs 4.1 and 4.3, "
+              "which are not in its text (docs/vision.md)\n",
+              s.platform.centre.x, s.platform.centre.y, s.platform.radius_m);
   std::printf("  %lld frames rendered and segmented in %.1f s (%.0f frames/s with the learner, all threads)\n",
               static_cast<long long>(frames), rendered_s, static_cast<double>(frames) / std::max(rendered_s, 1e-9));
   nlohmann::json j{{"experiment", id},
+                   {"random_walk", experiment::to_json(*walk.training)},
+                   {"platform", {s.platform.centre.x, s.platform.centre.y}},
                    {"thesis", {{"before", thesis.before_moves}, {"after", thesis.after_moves},
                                {"before_not_found", thesis.before_not_found}, {"after_not_found", thesis.after_not_found}}}};
   for (const Variant& v : variants) {

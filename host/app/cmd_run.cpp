@@ -9,6 +9,7 @@
 #include "experiment/results.hpp"
 #include "progress.hpp"
 #include "robot/link_session.hpp"
+#include "robot/position_fix.hpp"
 #include "io/serial_port.hpp"
 #include "sil_commands.hpp"
 #include "sim_process.hpp"
@@ -66,6 +67,10 @@ int run_devices(const RunArgs& a, const std::string& label) {
     bar.finish();
     std::cerr << "wmaze " << label << ": " << e.what() << '\n';
     return 2;
+  } catch (const robot::PositionFixError& e) {
+    bar.finish();
+    std::cerr << "wmaze " << label << ": " << e.what() << '\n';
+    return 1;
   }
   bar.finish();
   nlohmann::json extra = run_extra(a.run, p);

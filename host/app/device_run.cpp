@@ -34,8 +34,10 @@ void add_device_options(CLI::App& cmd, DeviceOptions& d, bool with_paths) {
       ->default_val(2000)->check(CLI::Range(0, 2000));
   cmd.add_option("--rot-accel", d.rot_accel_deg_s2, "Rotational acceleration to set (deg/s^2, 0 = the robot's)")
       ->default_val(300)->check(CLI::Range(0, 300));
-  cmd.add_option("--position-fix", d.position_fix, "Between episodes: sim (SIM_SET_POSE) or none (placed by hand)")
-      ->check(CLI::IsMember({"sim", "none"}));
+  cmd.add_option("--position-fix", d.position_fix,
+                 "Between episodes: sim (SIM_SET_POSE), wall (§3.3: 135 deg, wall, corner, sonar fix, drive to the "
+                 "start; the robot starts at the scenario's first start) or none (placed by hand)")
+      ->check(CLI::IsMember({"sim", "wall", "none"}));
 }
 
 namespace {
@@ -97,7 +99,12 @@ DeviceRunResult run_on_devices(const RunOptions& o, const Prepared& p, const Dev
   po.lab_timing = d.lab_timing;
   po.avoidance.trigger_m = d.avoid_trigger_m;
   po.avoidance.away_rad = s.avoidance.away_rad;
-  po.position_fix = d.position_fix == "sim" ? robot::PositionFix::kSimSetPose : robot::PositionFix::kNone;
+  po.position_fix = d.position_fix == "sim"    ? robot::PositionFix::kSimSetPose
+                    : d.position_fix == "wall" ? robot::PositionFix::kWall
+                                               : robot::PositionFix::kNone;
+  po.arena = {s.min_corner().x, s.min_corner().y, s.max_corner().x, s.max_corner().y};
+  if (!s.starts.empty()) po.initial_pose = experiment::Pose{s.starts.front().x_m, s.starts.front().y_m, s.starts.front().heading_rad};
+  else po.initial_pose = experiment::Pose{s.centre().x, s.centre().y, 0.0};
   robot::PioneerRobot pioneer(arcos, ir, perceive, s.perception_size(), po);
 
   DeviceRunResult r;
@@ -124,6 +131,8 @@ DeviceRunResult run_on_devices(const RunOptions& o, const Prepared& p, const Dev
   r.ir_recovered = ir.state().recovered;
   r.perception = pipeline ? "rendered images -> panel pipeline (" + pipeline->config().source + ")" : "blob-finder vector";
   r.camera_frames = pipeline ? pipeline->perceptions() : camera.frames();
+  r.fixes = pioneer.fixes();
+  r.fix_robot_s = pioneer.fix_robot_s();
   arcos.vel(0.0);
   arcos.rvel(0.0);
   arcos.disconnect();
@@ -155,6 +164,8 @@ void print_device_run(const RunOptions& o, const Prepared& p, const DeviceRunRes
                         {"ir_recovered", r.ir_recovered},
                         {"perception", r.perception},
                         {"camera_frames", r.camera_frames},
+                        {"position_fixes", r.fixes},
+                        {"position_fix_robot_s", r.fix_robot_s},
                         {"geometric_floor", floor_json(p.scenario.scenario)},
                         {"run_folder", folder}};
     if (r.run.untrained) j["untrained"] = experiment::to_json(*r.run.untrained);
@@ -178,6 +189,11 @@ void print_device_run(const RunOptions& o, const Prepared& p, const DeviceRunRes
                 static_cast<unsigned long long>(r.ir_recovered));
   out << line;
   out << "  camera: " << r.perception << ", " << r.camera_frames << " perceptions\n";
+  if (r.fixes > 0) {
+    std::snprintf(line, sizeof line, "  position fixes (wall): %llu, %.1f s robot time each on average\n",
+                  static_cast<unsigned long long>(r.fixes), r.fix_robot_s / static_cast<double>(r.fixes));
+    out << line;
+  }
   std::snprintf(line, sizeof line, "\n  evaluation (%d episodes%s)   moves, mean [95%% CI]   not found   trials solving all\n",
                 o.evaluation, o.trials > 1 ? " per trial" : "");
   out << line;

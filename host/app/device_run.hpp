@@ -23,7 +23,7 @@ struct DeviceOptions {
   double avoid_trigger_m = 0.8;  // §3.2.2.3
   int trans_accel_mm_s2 = 2000;  // so a 1 s action is close to the simulator's constant-speed arc
   int rot_accel_deg_s2 = 300;
-  std::string position_fix = "sim";  // sim (SIM_SET_POSE) | none
+  std::string position_fix = "sim";  // sim (SIM_SET_POSE) | none | wall (§3.3 on sonar and odometry)
 };
 void add_device_options(CLI::App& cmd, DeviceOptions& d, bool with_paths);
 
@@ -36,6 +36,8 @@ struct DeviceRunResult {
   std::uint64_t ir_recovered = 0;  // detections seen only through the IRSTATUS level
   std::string perception;  // what the vectors came from
   std::uint64_t camera_frames = 0;  // perceptions fetched from the camera (image sets with vision)
+  std::uint64_t fixes = 0;         // --position-fix wall: fixes run, and their robot time (with the drive to the start)
+  double fix_robot_s = 0.0;
   std::string pioneer_identity, ir_identity;
 };
 

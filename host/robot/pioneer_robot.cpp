@@ -12,6 +12,12 @@ PioneerRobot::PioneerRobot(ArcosClient& arcos, IrClient& ir, Camera camera, int 
     : arcos_(&arcos), ir_(&ir), camera_(std::move(camera)), perception_size_(perception_size),
       options_(std::move(options)) {
   if (options_.actions.empty()) throw std::invalid_argument("PioneerRobot: no actions");
+  if (options_.position_fix == PositionFix::kWall) {
+    if (!options_.initial_pose) throw std::invalid_argument("PioneerRobot: the wall position fix needs the initial pose");
+    if (!(options_.arena.x_max > options_.arena.x_min && options_.arena.y_max > options_.arena.y_min))
+      throw std::invalid_argument("PioneerRobot: the wall position fix needs the arena's size");
+  }
+  if (options_.initial_pose) estimate_.reset(*options_.initial_pose, arcos_->state());
 }
 
 void PioneerRobot::perceive(Eigen::VectorXf& out) {
@@ -99,28 +105,26 @@ experiment::StepOutcome PioneerRobot::act(int action) {
 
 void PioneerRobot::start_episode(const experiment::Pose& start) {
   halt();
-  if (options_.position_fix == PositionFix::kSimSetPose) {
-    arcos_->sim_set_pose(start.x_m, start.y_m, start.heading_rad);
-    // Let the sonar ring see the new surroundings before the first decision (two sweeps of the front).
-    wait_sips(8);
+  switch (options_.position_fix) {
+    case PositionFix::kSimSetPose:
+      arcos_->sim_set_pose(start.x_m, start.y_m, start.heading_rad);
+      // Let the sonar ring see the new surroundings before the first decision (two sweeps of the front).
+      wait_sips(8);
+      estimate_.reset(start, arcos_->state());
+      break;
+    case PositionFix::kNone: estimate_.reset(start, arcos_->state()); break;
+    case PositionFix::kWall: {
+      WallPositionFix behaviour(*arcos_, [this](int n) { wait_sips(n); }, options_.arena, options_.wall_fix);
+      last_fix_ = behaviour.run(estimate_, start);
+      ++fixes_;
+      fix_robot_s_ += last_fix_->robot_s;
+      wait_sips(8);
+      break;
+    }
   }
-  start_ = start;
-  const ArcosState& s = arcos_->state();
-  odom_x0_ = s.x_m;
-  odom_y0_ = s.y_m;
-  odom_th0_ = s.heading_rad;
   ir_->arm();
 }
 
-experiment::Pose PioneerRobot::pose() const {
-  const ArcosState& s = arcos_->state();
-  const double dx = s.x_m - odom_x0_, dy = s.y_m - odom_y0_;
-  // Odometry moves in its own frame; rotate its displacement into the arena by the heading offset at the start.
-  const double rot = start_.heading_rad - odom_th0_;
-  const double c = std::cos(rot), sn = std::sin(rot);
-  double th = start_.heading_rad + (s.heading_rad - odom_th0_);
-  th = std::remainder(th, 2.0 * std::numbers::pi);
-  return {start_.x_m + c * dx - sn * dy, start_.y_m + sn * dx + c * dy, th};
-}
+experiment::Pose PioneerRobot::pose() const { return estimate_.pose(arcos_->state()); }
 
 }  // namespace wmaze::robot

@@ -2,12 +2,14 @@
 #pragma once
 
 #include <functional>
+#include <optional>
 #include <vector>
 
 #include "experiment/robot.hpp"
 #include "robot/arcos_client.hpp"
 #include "robot/behaviours.hpp"
 #include "robot/ir_client.hpp"
+#include "robot/position_fix.hpp"
 
 namespace wmaze::robot {
 
@@ -20,6 +22,7 @@ struct RobotAction {
 enum class PositionFix {
   kSimSetPose,  // MobileSim's SIM_SET_POSE: exact, only where the server offers it
   kNone,        // leave the robot where it is (the operator places it)
+  kWall,        // §3.3: turn to 135 deg, wall, corner, fix from the sonars, drive to the start (any ARCOS robot)
 };
 
 struct PioneerOptions {
@@ -29,6 +32,11 @@ struct PioneerOptions {
   bool lab_timing = false;
   AvoidanceRule avoidance{};
   PositionFix position_fix = PositionFix::kSimSetPose;
+  // kWall: the arena (the walls the fix runs into), the behaviour's parameters, and where the robot stands
+  // when the run begins (the estimate starts there; the scenario's first start, where wmaze-sim puts it).
+  ArenaBox arena{};
+  WallFixOptions wall_fix{};
+  std::optional<experiment::Pose> initial_pose;
   int stop_timeout_sips = 30;  // how long to wait for the robot to come to rest
 };
 
@@ -49,6 +57,10 @@ class PioneerRobot final : public experiment::Robot {
   [[nodiscard]] std::uint64_t avoidances() const { return avoidances_; }
   [[nodiscard]] std::uint64_t reconnects() const { return reconnects_; }
   [[nodiscard]] double robot_time_s() const { return arcos_->state().robot_time_s; }
+  // kWall: how many fixes ran, their robot time (fix and drive to the start), and the latest.
+  [[nodiscard]] std::uint64_t fixes() const { return fixes_; }
+  [[nodiscard]] double fix_robot_s() const { return fix_robot_s_; }
+  [[nodiscard]] const std::optional<WallFixResult>& last_fix() const { return last_fix_; }
 
  private:
   // Waits n SIPs; on a lost link reconnects both devices (throws LinkError when that fails).
@@ -63,9 +75,11 @@ class PioneerRobot final : public experiment::Robot {
   Camera camera_;
   int perception_size_;
   PioneerOptions options_;
-  // Arena pose at the episode start and the odometry then: pose() = start + odometry since.
-  experiment::Pose start_{};
-  double odom_x0_ = 0.0, odom_y0_ = 0.0, odom_th0_ = 0.0;
+  // pose() = the last start placed (sim, none) or the last fix (wall), plus the odometry since.
+  PoseEstimate estimate_;
+  std::uint64_t fixes_ = 0;
+  double fix_robot_s_ = 0.0;
+  std::optional<WallFixResult> last_fix_;
   std::uint64_t steps_ = 0;
   std::uint64_t avoidances_ = 0;
   std::uint64_t reconnects_ = 0;

@@ -25,6 +25,7 @@ struct ReproduceArgs {
   int trials = 0;  // 0: as the thesis
   RunOptions base;
   std::string out;
+  bool sil = false;  // lab-*: also over the SIL links
 };
 
 struct Cell {
@@ -226,7 +227,8 @@ Cell fixed_order_cell(const ReproduceArgs& a, const std::string& slug, const std
 }
 
 int reproduce(const ReproduceArgs& a) {
-  if (is_lab_experiment(a.id)) return reproduce_lab(a.id, a.trials, a.base, a.out);
+  if (is_lab_experiment(a.id)) return reproduce_lab(a.id, a.trials, a.base, a.out, a.sil);
+  if (a.sil) throw UsageError("--sil: only for lab-single-corner and lab-four-corner");
   static const std::vector<std::string> kAll = {"sweep-som8", "sweep-som20", "start-noise", "constant-reward",
                                                 "place-cells"};
   std::vector<std::string> ids;
@@ -334,6 +336,8 @@ void add_reproduce_command(CLI::App& app, std::function<int()>& run_fn) {
   cmd->add_option("--cache-dir", args->base.cache_dir, "SOM cache folder (default: build/cache)");
   cmd->add_flag("--no-cache", args->base.no_cache, "Always train the SOMs");
   cmd->add_option("--out", args->out, "Run folder (default: runs/reproduce-ID-<UTC time>)");
+  cmd->add_flag("--sil", args->sil,
+                "lab-*: also run the rendered-camera trials over the SIL links (wmaze-sim's ptys and camera socket)");
   cmd->callback([args, &run_fn] { run_fn = [args] { return reproduce(*args); }; });
 }
 

@@ -7,6 +7,10 @@
 #include <memory>
 
 #include "experiment/results.hpp"
+#ifdef WMAZE_HAS_DEVICES
+#include "device_run.hpp"
+#include "sim_process.hpp"
+#endif
 #include "learn/random.hpp"
 #include "lab_reproduce.hpp"
 #include "progress.hpp"
@@ -58,6 +62,24 @@ RunResult run_rendered(const RunOptions& o, const Prepared& p, bool single_corne
   r.evaluation = experiment::summarise(r.result, experiment::Phase::evaluation);
   return r;
 }
+
+#ifdef WMAZE_HAS_DEVICES
+// The same trials through wmaze-sim: firmware cores on ptys, the emulated sonar ring and IR board, SIM_SET_POSE
+// starts, every perception an image set from the camera socket through the pipeline (PioneerRobot).
+DeviceRunResult run_over_sil(const RunOptions& o, const Prepared& p, bool single_corner, const experiment::ProgressFn& progress) {
+  Prepared q = p;
+  if (single_corner) q.scenario.scenario.starts.resize(1);
+  SimProcess sim(sim_program(), {"--speed", "max", "--scenario", p.scenario.path.string(), "--seed", std::to_string(o.seed)});
+  DeviceOptions d;
+  d.pioneer = sim.pioneer();
+  d.ir = sim.ir();
+  d.camera = sim.camera();
+  d.vision = true;
+  DeviceRunResult r = run_on_devices(o, q, d, progress);
+  sim.stop();
+  return r;
+}
+#endif
 
 // Every move is preceded by a perception, and each episode ends with one more (the final tick).
 std::int64_t frames_of(const experiment::ExperimentResult& r, int cameras) {
@@ -115,8 +137,11 @@ std::string floor_of(const world::Scenario& s, bool single_corner) {
 
 bool is_lab_experiment(const std::string& id) { return id == "lab-single-corner" || id == "lab-four-corner"; }
 
-int reproduce_lab(const std::string& id, int trials, const RunOptions& base, const std::string& out) {
+int reproduce_lab(const std::string& id, int trials, const RunOptions& base, const std::string& out, bool sil) {
   const bool single = id == "lab-single-corner";
+#ifndef WMAZE_HAS_DEVICES
+  if (sil) throw UsageError("--sil: this build has no device clients (host/robot)");
+#endif
   RunOptions o = base;
   if (o.scenario == "sim") o.scenario = "lab";  // the default scenario of these experiments
   o.trials = trials > 0 ? trials : kDefaultTrials;
@@ -157,11 +182,32 @@ int reproduce_lab(const std::string& id, int trials, const RunOptions& base, con
   bar.finish();
   const double rendered_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - r0).count();
   const std::int64_t frames = frames_of(variants[0].result.result, static_cast<int>(s.cameras.size()));
+  std::string sil_line;
+#ifdef WMAZE_HAS_DEVICES
+  if (sil) {
+    ProgressBar sil_bar("  " + id + " (over the SIL links)");
+    const auto s0 = std::chrono::steady_clock::now();
+    const DeviceRunResult d = run_over_sil(o, p, single, [&](const experiment::Progress& pr) { sil_bar.update(pr.episodes_done, total); });
+    sil_bar.finish();
+    char buf[256];
+    std::snprintf(buf, sizeof buf, "  over the SIL links: %llu steps, %llu avoidances, %.0f s robot time in %.1f s wall (%.0fx real time), "
+                  "%llu image sets, %llu reconnects\n",
+                  static_cast<unsigned long long>(d.steps), static_cast<unsigned long long>(d.avoidances), d.robot_s,
+                  std::chrono::duration<double>(std::chrono::steady_clock::now() - s0).count(), d.wall_s > 0 ? d.robot_s / d.wall_s : 0.0,
+                  static_cast<unsigned long long>(d.camera_frames), static_cast<unsigned long long>(d.reconnects));
+    sil_line = buf;
+    variants.push_back({"rendered cameras over the SIL links", d.run});
+  }
+#endif
   variants.push_back({"blob finder (same robot, no images)", run_blob_finder(o, p, single)});
   constexpr int kRandomWalkEpisodes = 400;
   const RunResult walk = run_random_walk(o, p, single, kRandomWalkEpisodes);
   experiment::write_run_folder(folder / "rendered", variants[0].result.config, variants[0].result.result, run_extra(o, p));
-  experiment::write_run_folder(folder / "blob-finder", variants[1].result.config, variants[1].result.result, run_extra(o, p));
+  for (std::size_t v = 1; v < variants.size(); ++v) {
+    const bool over_sil = variants[v].label.find("SIL") != std::string::npos;
+    experiment::write_run_folder(folder / (over_sil ? "sil" : "blob-finder"), variants[v].result.config, variants[v].result.result,
+                                 run_extra(o, p));
+  }
 
   std::printf("\n  %-38s %-24s %-10s   %-24s %-10s\n", "mean moves per evaluation episode", "before training", "not found",
               "after 100 training", "not found");
@@ -190,6 +236,7 @@ int reproduce_lab(const std::string& id, int trials, const RunOptions& base, con
               s.platform.centre.x, s.platform.centre.y, s.platform.radius_m);
   std::printf("  %lld frames rendered and segmented in %.1f s (%.0f frames/s with the learner, all threads)\n",
               static_cast<long long>(frames), rendered_s, static_cast<double>(frames) / std::max(rendered_s, 1e-9));
+  std::fputs(sil_line.c_str(), stdout);
   nlohmann::json j{{"experiment", id},
                    {"random_walk", experiment::to_json(*walk.training)},
                    {"platform", {s.platform.centre.x, s.platform.centre.y}},

@@ -8,7 +8,9 @@
 namespace wmaze::app {
 
 [[nodiscard]] bool is_lab_experiment(const std::string& id);  // lab-single-corner, lab-four-corner
-// Runs it and prints before/after evaluation beside the thesis' table; trials 0 means the default.
-int reproduce_lab(const std::string& id, int trials, const RunOptions& base, const std::string& out);
+// Runs it and prints before/after evaluation beside the thesis' table; trials 0 means the default. With sil, the
+// rendered-camera runs are also made over the SIL links: wmaze-sim (next to the program) on ptys, its camera
+// socket's images through the pipeline (wmaze sim-run --vision), one trial after another.
+int reproduce_lab(const std::string& id, int trials, const RunOptions& base, const std::string& out, bool sil = false);
 
 }  // namespace wmaze::app

@@ -6,6 +6,9 @@
 #include <algorithm>
 #include <cmath>
 #include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <unistd.h>
 #include <nlohmann/json.hpp>
 #include <numbers>
 #include <sstream>
@@ -14,6 +17,7 @@
 
 #include "camera_perception.hpp"
 #include "device_run.hpp"
+#include "io/serial_port.hpp"
 #include "io/sim_camera.hpp"
 #include "io/sim_socket_camera.hpp"
 #include "run_options.hpp"
@@ -147,6 +151,39 @@ TEST(SimSocketCamera, a_scenario_mismatch_and_a_missing_simulator_are_clear_erro
   EXPECT_THROW((void)app::sim_socket_perception(sim->camera(), vision::testing::lab_config(), "sim", 54), app::VisionInputError);
   EXPECT_THROW((void)app::sim_socket_perception(sim->camera(), vision::testing::lab_config(), "lab", 54), app::VisionInputError);
   EXPECT_THROW(io::SimImageLink("sim:/nonexistent/camera.sock"), io::CameraError);
+}
+
+// A scenario whose lens folds the image over cannot be rendered: the simulator still serves 'F', and says why it
+// serves no images ('I' with zero cameras and a message, 'C' with an error).
+TEST(SimSocketCamera, a_scenario_that_cannot_be_rendered_gets_a_message_instead_of_images) {
+  std::ifstream in(vision::testing::source_file("scenarios/lab.toml"));
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string toml = text.str();
+  const std::string k1 = "k1 = -0.28";
+  ASSERT_NE(toml.find(k1), std::string::npos);
+  toml.replace(toml.find(k1), k1.size(), "k1 = -0.6");  // barrel distortion that turns back inside the image
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("vision_sil_fold_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::filesystem::path file = dir / "folded.toml";
+  std::ofstream(file) << toml;
+  {
+    app::SimProcess sim(WMAZE_SIM_PROGRAM, {"--scenario", file.string(), "--speed", "max"});
+    asio::io_context io;
+    io::SimCamera raw(io);
+    raw.connect(sim.camera());
+    EXPECT_EQ(raw.frame().size(), 36u);
+    try {
+      (void)raw.images();
+      ADD_FAILURE() << "images from a scenario that cannot be rendered";
+    } catch (const io::IoError& e) {
+      EXPECT_NE(std::string(e.what()).find("folds over"), std::string::npos) << e.what();
+    }
+    EXPECT_EQ(raw.frame().size(), 36u);  // the stream is still in step
+    EXPECT_NE(raw.camera_info().find("\"error\""), std::string::npos);
+    EXPECT_THROW(io::SimImageLink(sim.camera()), io::CameraError);
+  }
+  std::filesystem::remove_all(dir);
 }
 
 // wmaze run --scenario lab --vision through the ptys: a few episodes complete, every perception from images.

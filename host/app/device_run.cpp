@@ -17,7 +17,7 @@ namespace wmaze::app {
 
 void add_device_options(CLI::App& cmd, DeviceOptions& d, bool with_paths) {
   if (with_paths) {
-    cmd.add_option("--pioneer", d.pioneer, "Pioneer serial port: a tty path or VID:PID[/SERIAL] (see `wmaze devices`)")->required();
+    cmd.add_option("--pioneer", d.pioneer, "Pioneer serial port: a tty path, VID:PID[/SERIAL] (see `wmaze devices`) or tcp:HOST:PORT (wmaze-sim --tcp, MobileSim)")->required();
     cmd.add_option("--ir", d.ir, "IR-board serial port: a tty path or VID:PID[/SERIAL]")->required();
     cmd.add_option("--camera", d.camera, "Camera source: sim:PATH (wmaze-sim's camera socket)")->required();
   }

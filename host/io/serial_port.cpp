@@ -1,14 +1,35 @@
 // io::SerialPort: Asio's serial_port puts the device in raw mode on open; we add the baud and 8N1 explicitly.
 #include "io/serial_port.hpp"
 
+#include <asio/connect.hpp>
 #include <asio/read.hpp>
 #include <asio/write.hpp>
 
 namespace wmaze::io {
 
+bool is_tcp_endpoint(const std::string& path) { return path.rfind("tcp:", 0) == 0; }
+
 void SerialPort::open(const std::string& path, unsigned baud) {
   close();
   std::error_code ec;
+  if (is_tcp_endpoint(path)) {
+    const std::string rest = path.substr(4);
+    const auto colon = rest.rfind(':');
+    if (colon == std::string::npos || colon == 0 || colon + 1 == rest.size())
+      throw IoError(path + ": want tcp:HOST:PORT");
+    asio::ip::tcp::resolver resolver(socket_.get_executor());
+    const auto endpoints = resolver.resolve(rest.substr(0, colon), rest.substr(colon + 1), ec);
+    if (ec) throw IoError(path + ": cannot resolve: " + ec.message());
+    asio::connect(socket_, endpoints, ec);
+    if (ec) {
+      socket_.close(ec);
+      throw IoError(path + ": cannot connect: " + ec.message());
+    }
+    socket_.set_option(asio::ip::tcp::no_delay(true), ec);
+    path_ = path;
+    last_error_.clear();
+    return;
+  }
   port_.open(path, ec);
   if (ec) throw IoError(path + ": cannot open serial device: " + ec.message());
   path_ = path;
@@ -27,18 +48,25 @@ void SerialPort::open(const std::string& path, unsigned baud) {
 
 void SerialPort::close() {
   ++generation_;
-  if (!port_.is_open()) return;
   std::error_code ec;
+  if (socket_.is_open()) {
+    socket_.cancel(ec);
+    socket_.close(ec);
+  }
+  if (!port_.is_open()) return;
   port_.cancel(ec);
   port_.close(ec);
 }
 
-void SerialPort::set_baud(unsigned baud) { port_.set_option(asio::serial_port_base::baud_rate(baud)); }
+void SerialPort::set_baud(unsigned baud) {
+  if (port_.is_open()) port_.set_option(asio::serial_port_base::baud_rate(baud));
+}
 
 bool SerialPort::write(std::span<const std::uint8_t> bytes) {
-  if (!port_.is_open()) return false;
+  if (!is_open()) return false;
   std::error_code ec;
-  const std::size_t n = asio::write(port_, asio::buffer(bytes.data(), bytes.size()), ec);
+  const std::size_t n = socket_.is_open() ? asio::write(socket_, asio::buffer(bytes.data(), bytes.size()), ec)
+                                          : asio::write(port_, asio::buffer(bytes.data(), bytes.size()), ec);
   bytes_written_ += n;
   if (ec) {
     last_error_ = ec;
@@ -55,7 +83,7 @@ void SerialPort::start_reading(OnBytes on_bytes, OnError on_error) {
 
 void SerialPort::read_more() {
   const std::uint64_t generation = generation_;
-  port_.async_read_some(asio::buffer(buffer_), [this, generation](const std::error_code& ec, std::size_t n) {
+  auto on_read = [this, generation](const std::error_code& ec, std::size_t n) {
     if (generation != generation_) return;  // closed (and maybe reopened) meanwhile
     if (n > 0) {
       bytes_read_ += n;
@@ -67,7 +95,9 @@ void SerialPort::read_more() {
       return;
     }
     if (generation == generation_) read_more();
-  });
+  };
+  if (socket_.is_open()) socket_.async_read_some(asio::buffer(buffer_), on_read);
+  else port_.async_read_some(asio::buffer(buffer_), on_read);
 }
 
 }  // namespace wmaze::io

@@ -1,4 +1,5 @@
-// io::SerialPort: one serial device (tty, pty or USB adapter) on Asio: raw 8N1 at a baud rate, async reads, sync writes.
+// io::SerialPort: one serial device (tty, pty or USB adapter) on Asio: raw 8N1 at a baud rate, async reads, sync writes;
+// or, for a path tcp:HOST:PORT, the same byte stream over TCP (MobileSim's and wmaze-sim --tcp's Pioneer).
 #pragma once
 
 #include <array>
@@ -11,9 +12,13 @@
 #include <system_error>
 
 #include <asio/io_context.hpp>
+#include <asio/ip/tcp.hpp>
 #include <asio/serial_port.hpp>
 
 namespace wmaze::io {
+
+// Whether a device name is a TCP endpoint, tcp:HOST:PORT.
+[[nodiscard]] bool is_tcp_endpoint(const std::string& path);
 
 // A device that cannot be opened or configured; the message names the path and the reason.
 class IoError : public std::runtime_error {
@@ -26,15 +31,16 @@ class SerialPort {
   using OnBytes = std::function<void(std::span<const std::uint8_t>)>;
   using OnError = std::function<void(const std::error_code&)>;
 
-  explicit SerialPort(asio::io_context& io) : port_(io) {}
+  explicit SerialPort(asio::io_context& io) : port_(io), socket_(io) {}
   SerialPort(const SerialPort&) = delete;
   SerialPort& operator=(const SerialPort&) = delete;
 
-  // Opens the device in raw mode (no echo, no line editing, no CR/LF translation), 8N1, no flow control.
-  // Throws IoError.
+  // Opens the device in raw mode (no echo, no line editing, no CR/LF translation), 8N1, no flow control;
+  // tcp:HOST:PORT connects instead (no delay on small writes; the baud means nothing there). Throws IoError.
   void open(const std::string& path, unsigned baud);
   void close();
-  [[nodiscard]] bool is_open() const { return port_.is_open(); }
+  [[nodiscard]] bool is_open() const { return port_.is_open() || socket_.is_open(); }
+  [[nodiscard]] bool is_tcp() const { return socket_.is_open(); }
   [[nodiscard]] const std::string& path() const { return path_; }
   // Changes the line rate (ARCOS HOSTBAUD); meaningless but harmless on a pty.
   void set_baud(unsigned baud);
@@ -52,6 +58,7 @@ class SerialPort {
   void read_more();
 
   asio::serial_port port_;
+  asio::ip::tcp::socket socket_;
   std::string path_;
   std::array<std::uint8_t, 512> buffer_{};
   OnBytes on_bytes_;

@@ -5,6 +5,7 @@ if(TARGET wmaze_firmware_host AND TARGET wmaze_world AND TARGET wmaze_render)
     device_uart.cpp
     robot_body.cpp
     simulator.cpp
+    tcp_read_probe.cpp
     camera_server.cpp)
   target_include_directories(wmaze_sim_devices PUBLIC ${PROJECT_SOURCE_DIR})
   target_link_libraries(wmaze_sim_devices

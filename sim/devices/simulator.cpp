@@ -5,6 +5,7 @@
 #include <arpa/inet.h>
 #include <fcntl.h>
 #include <netinet/in.h>
+#include <netinet/tcp.h>
 #include <poll.h>
 #include <time.h>
 #include <sched.h>
@@ -336,8 +337,12 @@ void Simulator::check_tcp() {
     const int fd = ::accept(tcp_listen_, nullptr, nullptr);
     if (fd < 0) return;
     set_nonblocking(fd);
+    // Every packet goes out at once (Nagle would hold a second small write for the client's delayed ACK).
+    const int one = 1;
+    ::setsockopt(fd, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);
     tcp_client_ = fd;
     tcp_uart_.emplace(fd);
+    tcp_probe_ = std::make_unique<TcpReadProbe>(fd);
     ports_[0].uart->set_transport(&*tcp_uart_);  // a TCP client takes the Pioneer over, as on MobileSim
   }
 }
@@ -386,6 +391,7 @@ void Simulator::service_io_us(std::int64_t timeout_us) {
     ::close(tcp_client_);
     tcp_client_ = -1;
     tcp_uart_.reset();
+    tcp_probe_.reset();
     ports_[0].uart->set_transport(ports_[0].fd_uart ? &*ports_[0].fd_uart : nullptr);
   }
   if (fds[first_listen].revents & POLLIN) accept_clients(camera_listen_, camera_clients_);
@@ -424,13 +430,20 @@ void Simulator::run(const std::atomic<bool>& stop) {
       for (int i = 0; i < kDeviceCount; ++i) {
         Port& p = ports_[static_cast<std::size_t>(i)];
         const bool on_pty = p.fd_uart && p.uart->transport() == &*p.fd_uart;
-        if (!on_pty || !link_open(static_cast<Device>(i))) continue;
-        if (p.pty.client_read()) p.client_has_read = true;
+        // A loopback TCP client: the kernel's view of its socket says what it has read (no wake-up event, so
+        // the loop polls for it every few microseconds).
+        const bool on_tcp = i == 0 && tcp_probe_ && tcp_uart_ && p.uart->transport() == &*tcp_uart_ &&
+                            tcp_probe_->available();
+        if ((!on_pty && !on_tcp) || !link_open(static_cast<Device>(i))) continue;
+        if (on_pty && p.pty.client_read()) p.client_has_read = true;
         if (p.unread_output) {
-          if (p.client_has_read && p.pty.unread_by_client() == 0) {
+          const bool read_all = on_tcp ? tcp_probe_->peer_has_read_all().value_or(true)
+                                       : p.client_has_read && p.pty.unread_by_client() == 0;
+          if (read_all) {
             p.unread_output = false;
             p.undrained_since_wall_ms = -1;
           } else {
+            if (on_tcp) wait_us = std::min<std::int64_t>(wait_us, 20);
             if (p.undrained_since_wall_ms < 0) p.undrained_since_wall_ms = wall;
             if (wall - p.undrained_since_wall_ms >= 1000) continue;  // nobody reads this link
             paced = true;

@@ -17,6 +17,7 @@
 #include "sim/devices/device_uart.hpp"
 #include "sim/devices/pty.hpp"
 #include "sim/devices/robot_body.hpp"
+#include "sim/devices/tcp_read_probe.hpp"
 #include "sim/world/blob_finder.hpp"
 #include "sim/world/scenario.hpp"
 
@@ -123,6 +124,7 @@ class Simulator {
   int camera_listen_ = -1, control_listen_ = -1, tcp_listen_ = -1;
   int tcp_client_ = -1;
   std::optional<firmware::host::FdUart> tcp_uart_;
+  std::unique_ptr<TcpReadProbe> tcp_probe_;  // --speed max paces a TCP client by what it has read
   std::vector<Client> camera_clients_, control_clients_;
   bool quit_ = false;
   std::uint64_t frames_served_ = 0;

@@ -33,3 +33,15 @@ if(TARGET wmaze-sim AND TARGET wmaze_app)
   add_test(NAME sil_position_test COMMAND sil_position_test)
   set_tests_properties(sil_position_test PROPERTIES TIMEOUT 300)
 endif()
+
+if(TARGET wmaze-sim AND TARGET wmaze_app AND TARGET wmaze_sim_devices)
+  add_executable(sil_tcp_test tcp_test.cpp sim_test_main.cpp)
+  target_link_libraries(sil_tcp_test PRIVATE wmaze_app wmaze_sim_devices GTest::gtest)
+  target_compile_definitions(sil_tcp_test PRIVATE
+    WMAZE_SIM_PROGRAM="$<TARGET_FILE:wmaze-sim>"
+    WMAZE_TEST_CACHE_DIR="${PROJECT_BINARY_DIR}/cache")
+  add_dependencies(sil_tcp_test wmaze-sim)
+  wmaze_warnings(sil_tcp_test)
+  add_test(NAME sil_tcp_test COMMAND sil_tcp_test)
+  set_tests_properties(sil_tcp_test PROPERTIES TIMEOUT 300)
+endif()

@@ -213,20 +213,28 @@ void WallPositionFix::approach() {
 }
 
 SideWall WallPositionFix::align(WallSide side) {
+  // Roughly parallel is enough to start following (the follow corrects by every fresh pair, and the corner
+  // fix fits the wall's line); with noisy sonar a single pair's angle scatters by degrees.
   const Pair p = pair_of(side);
+  SideWall last{};
   for (int round = 0; round < 5; ++round) {
     fresh({p.front, p.back});
     const auto w = side_wall(arcos_->state().sonar_m, side);
     if (!w) throw PositionFixError("position fix: the side sonars see no wall to follow");
-    if (std::abs(w->heading_rad) <= options_.aligned_rad) return *w;
+    last = *w;
+    if (std::abs(w->heading_rad) <= options_.follow_align_rad) return *w;
     turn_to(est().heading_rad - w->heading_rad);
   }
-  throw PositionFixError("position fix: could not turn parallel to the wall");
+  return last;
 }
 
-void WallPositionFix::sample_side(WallSide side, std::uint64_t since_sip) {
+void WallPositionFix::sample_side(WallSide side, std::uint64_t since_sip, const experiment::Pose& previous) {
   const ArcosState& s = arcos_->state();
-  const experiment::Pose e = est();
+  // A reading in this SIP was taken some time since the previous one: at the midpoint of the two poses, on
+  // average (while steering the perpendicular position changes by millimetres per SIP).
+  const experiment::Pose now = est();
+  const experiment::Pose e{0.5 * (now.x_m + previous.x_m), 0.5 * (now.y_m + previous.y_m),
+                           previous.heading_rad + 0.5 * wrap(now.heading_rad - previous.heading_rad)};
   const Pair p = pair_of(side);
   for (const int d : {p.front, p.back}) {
     const auto i = static_cast<std::size_t>(d);
@@ -269,10 +277,12 @@ void WallPositionFix::follow(WallSide side) {
   };
   std::array<Front, 2> front{};
   samples_.clear();
+  experiment::Pose previous = est();
   for (;;) {
     const ArcosState& s = arcos_->state();
     const experiment::Pose e = est();
-    sample_side(side, s0);
+    sample_side(side, s0, previous);
+    previous = e;
     const std::uint64_t sf = s.sonar_sip[static_cast<std::size_t>(p.front)], sb = s.sonar_sip[static_cast<std::size_t>(p.back)];
     if (sf > s0 && sb > s0 && std::max(sf, sb) == s.sips && (sf > sb ? sf - sb : sb - sf) <= 1) {
       if (const auto w = side_wall(s.sonar_m, side)) {

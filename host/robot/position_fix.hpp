@@ -99,7 +99,8 @@ struct WallFixOptions {
   double wall_stop_m = 0.6;       // stop when a front disc (#1-#6) reads this
   double follow_distance_m = 0.6; // centre to the followed wall
   double corner_stop_m = 0.55;    // front wall distance (centre) at which the follow stops
-  double aligned_rad = 0.035;     // 2 deg: re-measure after correcting the heading until within this
+  double aligned_rad = 0.035;     // 2 deg: in the corner, re-measure after correcting the heading until within this
+  double follow_align_rad = 0.087;  // 5 deg: parallel enough to start following
   double arrive_m = 0.01;         // the next start is reached
   int rest_sweeps = 3;            // sonar sweeps averaged at rest in the corner
   double min_fit_spread_m = 0.8;  // below this the wall's direction comes from the two side discs alone
@@ -144,8 +145,9 @@ class WallPositionFix {
   void approach();
   SideWall align(WallSide side);
   void follow(WallSide side);
-  // Adds the readings of the side pair that arrived in this SIP (disc positions from the estimate).
-  void sample_side(WallSide side, std::uint64_t since_sip);
+  // Adds the readings of the side pair that arrived in this SIP (disc positions from the estimate between
+  // `previous`, the pose at the SIP before, and now).
+  void sample_side(WallSide side, std::uint64_t since_sip, const experiment::Pose& previous);
   // The followed wall relative to the robot now: from the line fit when the samples reach far enough.
   [[nodiscard]] std::optional<SideWall> measured_wall(WallSide side);
   void drive_to(const experiment::Pose& target);

@@ -217,7 +217,9 @@ TEST(SimPositionFix, from_several_poses_the_corner_fix_leaves_the_estimate_withi
   EXPECT_GT(right, 0);
 }
 
-TEST(SimPositionFix, after_the_fix_the_robot_drives_to_the_next_start_within_5_cm_and_2_deg) {
+// Without noise the fix is within a millimetre, but a short follow leaves the heading to the two side discs,
+// whose 1 mm range resolution over 0.226 m is +-0.25 deg: up to 4-6 cm at the end of a 9.5 m drive.
+TEST(SimPositionFix, after_the_fix_the_robot_drives_to_the_next_start_within_8_cm_and_2_deg) {
   auto sim = start_sim();
   asio::io_context io;
   robot::ArcosClient c(io, device_like_options());
@@ -230,13 +232,14 @@ TEST(SimPositionFix, after_the_fix_the_robot_drives_to_the_next_start_within_5_c
   std::printf("  at the start: %.3f m and %.1f deg from it; estimate error %.3f m, %.2f deg; %.1f s robot time (fix %.1f s)\n",
               std::hypot(dx, dy), std::abs(angle_deg(static_cast<double>(truth->true_th) * kDeg - start.heading_rad)),
               e.position_m, e.heading_deg, e.result.robot_s, e.result.fix_robot_s);
-  EXPECT_LT(std::hypot(dx, dy), 0.05);
+  EXPECT_LT(std::hypot(dx, dy), 0.08);
   EXPECT_LT(std::abs(angle_deg(static_cast<double>(truth->true_th) * kDeg - start.heading_rad)), 2.0);
-  EXPECT_LT(e.position_m, 0.05);
+  EXPECT_LT(e.position_m, 0.08);
   EXPECT_LT(e.heading_deg, 2.0);
 }
 
-TEST(SimPositionFix, with_encoder_slip_and_sonar_noise_the_fix_stays_within_10_cm_and_5_deg) {
+// Measured 1-8.4 cm and 0.2-0.8 deg over 8 runs of the three (the error grows with the drive to the start).
+TEST(SimPositionFix, with_encoder_slip_and_sonar_noise_the_fix_and_drive_stay_within_15_cm_and_3_deg) {
   auto sim = start_sim({"--speed", "max", "--slip", "0.02", "--sonar-noise", "0.01", "--seed", "7"});
   asio::io_context io;
   robot::ArcosClient c(io, device_like_options());
@@ -247,8 +250,8 @@ TEST(SimPositionFix, with_encoder_slip_and_sonar_noise_the_fix_stays_within_10_c
     std::printf("  noisy, from (%.1f, %.1f, %.0f deg): error %.3f m, %.2f deg; wall fitted to %d readings over %.2f m; "
                 "%.1f s robot time (fix %.1f s)\n", at.x_m, at.y_m, at.heading_deg, e.position_m, e.heading_deg,
                 e.result.wall_samples, e.result.wall_baseline_m, e.result.robot_s, e.result.fix_robot_s);
-    EXPECT_LT(e.position_m, 0.10);
-    EXPECT_LT(e.heading_deg, 5.0);
+    EXPECT_LT(e.position_m, 0.15);
+    EXPECT_LT(e.heading_deg, 3.0);
   }
 }
 

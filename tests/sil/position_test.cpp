@@ -117,7 +117,10 @@ TEST(SimConformance, sim_reset_puts_the_body_at_the_start_and_the_next_sip_shows
   ASSERT_TRUE(c.wait_sips(20));
   c.vel(0.0);
   c.rvel(0.0);
-  ASSERT_TRUE(c.wait_sips(10));
+  // At rest (on a loaded machine a command may land a SIP late), so nothing moves after the reset.
+  for (int i = 0; i < 50 && (c.state().moving || c.state().left_mps != 0.0 || c.state().right_mps != 0.0); ++i)
+    ASSERT_TRUE(c.wait_sips(1));
+  ASSERT_TRUE(c.wait_sips(2));
   const protocol::StandardSip moved = c.last_sip();
   ASSERT_GT(std::hypot(signed15(moved.x_pos), signed15(moved.y_pos)), 300.0);
   ASSERT_GT(std::abs(static_cast<int>(moved.th_pos)), 50);

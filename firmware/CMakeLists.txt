@@ -10,7 +10,8 @@ add_library(wmaze_firmware_core STATIC
   core/arcos/server.cpp
   core/ir/detector.cpp
   core/ir/board.cpp
-  ports/inject/injection_link.cpp)
+  ports/inject/injection_link.cpp
+  ports/inject/sim_relay.cpp)
 add_library(wmaze::firmware_core ALIAS wmaze_firmware_core)
 # Includes are spelled from the repository root ("firmware/core/..."), the same on every port.
 target_include_directories(wmaze_firmware_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)

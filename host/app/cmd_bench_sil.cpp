@@ -26,6 +26,7 @@ struct BenchArgs {
   std::string sim_program;
   bool json = false;
   std::uint64_t seed = 2008;
+  std::string firmware = "host";
 };
 
 double percentile(std::vector<double> v, double q) {
@@ -41,7 +42,7 @@ struct Latency {
 };
 
 Latency measure_latency(const BenchArgs& a) {
-  SimProcess sim(sim_program(a.sim_program), {"--speed", "1"});
+  SimProcess sim(sim_program(a.sim_program), {"--speed", "1", "--firmware", a.firmware});
   asio::io_context io;
   robot::ArcosClient arcos(io);
   arcos.connect(sim.pioneer());
@@ -80,7 +81,7 @@ int bench_sil(const BenchArgs& a) {
   o.untrained = false;
   const LoadedScenario scenario = load_named_scenario(o.scenario);
   const Prepared p = prepare(o, scenario);
-  SimProcess sim(sim_program(a.sim_program), {"--speed", "max"});
+  SimProcess sim(sim_program(a.sim_program), {"--speed", "max", "--firmware", a.firmware});
   DeviceOptions d;
   d.pioneer = sim.pioneer();
   d.ir = sim.ir();
@@ -89,6 +90,7 @@ int bench_sil(const BenchArgs& a) {
   const double rtf = r.robot_s / r.wall_s;
   if (a.json) {
     nlohmann::json j = {
+        {"firmware", a.firmware},
         {"latency_speed1", {{"samples", l.to_sip_ms.size()},
                             {"command_to_sip_ms", {{"median", percentile(l.to_sip_ms, 0.5)}, {"p99", percentile(l.to_sip_ms, 0.99)}}},
                             {"command_to_reply_ms", {{"median", percentile(l.to_reply_ms, 0.5)}, {"p99", percentile(l.to_reply_ms, 0.99)}}}}},
@@ -97,7 +99,7 @@ int bench_sil(const BenchArgs& a) {
     std::cout << j.dump(2) << '\n';
     return 0;
   }
-  std::printf("wmaze bench sil (firmware host)\n");
+  std::printf("wmaze bench sil (firmware %s)\n", a.firmware.c_str());
   std::printf("  --speed 1, %zu samples: command -> first SIP showing it: median %.1f ms, p99 %.1f ms\n", l.to_sip_ms.size(),
               percentile(l.to_sip_ms, 0.5), percentile(l.to_sip_ms, 0.99));
   std::printf("                          CONFIG -> 0x20 reply:           median %.2f ms, p99 %.2f ms\n",
@@ -118,6 +120,7 @@ void add_bench_command(CLI::App& app, std::function<int()>& run_fn) {
   sil->add_option("--episodes", args->episodes, "Training episodes for the real-time factor")->check(CLI::Range(1, 100000));
   sil->add_option("--seed", args->seed, "Experiment seed");
   sil->add_option("--sim-program", args->sim_program, "wmaze-sim to start (default: next to wmaze)");
+  sil->add_option("--firmware", args->firmware, "Backend of wmaze-sim: host or qemu:lm3s6965 / qemu:stm32f1");
   sil->add_flag("--json", args->json, "Print as JSON");
   sil->callback([args, &run_fn] { run_fn = [args] { return bench_sil(*args); }; });
 }

@@ -82,8 +82,6 @@ int run_devices(const RunArgs& a, const std::string& label) {
 }
 
 int sim_run(RunArgs a) {
-  if (a.firmware != "host")
-    throw UsageError("--firmware " + a.firmware + ": only 'host' runs in this build (see docs/sil.md)");
   std::vector<std::string> args{"--speed", a.speed, "--scenario", a.run.scenario, "--firmware", a.firmware};
   args.insert(args.end(), a.sim_args.begin(), a.sim_args.end());
   SimProcess sim(sim_program(a.sim_program), args);
@@ -117,7 +115,10 @@ void add_sim_run_command(CLI::App& app, std::function<int()>& run_fn) {
   add_run_options(*cmd, args->run);
   add_device_options(*cmd, args->devices, false);
   cmd->add_option("--speed", args->speed, "Simulator speed: 1, N or max")->default_val("max");
-  cmd->add_option("--firmware", args->firmware, "Firmware under the simulator: host")->default_val("host");
+  cmd->add_option("--firmware", args->firmware,
+                  "Firmware under the simulator: host (the cores through the host port) or qemu:lm3s6965 / qemu:stm32f1 "
+                  "(the cross images under qemu-system-arm)")
+      ->default_val("host");
   cmd->add_option("--sim-program", args->sim_program, "wmaze-sim to start (default: next to wmaze)");
   cmd->add_option("--sim-arg", args->sim_args, "Extra argument for wmaze-sim (repeatable), e.g. --sim-arg=--fault --sim-arg=pioneer:corrupt=0.01");
   cmd->add_option("--out", args->out, "Run folder (default: runs/sim-run-<UTC time>)");

@@ -2,6 +2,7 @@
 if(TARGET wmaze_sim_devices)
   add_executable(wmaze-sim main.cpp)
   target_link_libraries(wmaze-sim PRIVATE wmaze_sim_devices CLI11::CLI11)
-  target_compile_definitions(wmaze-sim PRIVATE WMAZE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_compile_definitions(wmaze-sim PRIVATE WMAZE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                               WMAZE_CROSS_DIR="${PROJECT_BINARY_DIR}/cross")
   wmaze_warnings(wmaze-sim)
 endif()

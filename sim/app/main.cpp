@@ -8,6 +8,8 @@
 #include <iostream>
 #include <string>
 
+#include "sim/devices/qemu_backend.hpp"
+#include "sim/devices/qemu_board.hpp"
 #include "sim/devices/simulator.hpp"
 #include "sim/world/scenario.hpp"
 
@@ -59,11 +61,23 @@ void parse_fault(const std::string& spec, wmaze::sim::SimOptions& o) {
   }
 }
 
+// The cross images of a board: next to this program's build tree (build/bin/../cross/<board>/images), else the build
+// tree this program was configured in.
+fs::path default_image_dir(const std::string& board) {
+  std::error_code ec;
+  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const fs::path beside = self.parent_path().parent_path() / "cross" / board / "images";
+    if (fs::is_directory(beside)) return beside;
+  }
+  return fs::path(WMAZE_CROSS_DIR) / board / "images";
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"wmaze-sim - the Pioneer (ARCOS) and IR-board firmware cores against the simulated arena, on ptys"};
-  std::string link_dir, status_file, speed_text = "1", scenario_name = "sim", firmware = "host";
+  std::string link_dir, status_file, speed_text = "1", scenario_name = "sim", firmware = "host", qemu_program, image_dir;
   std::vector<std::string> faults;
   int tcp_port = 0;
   double slip = 0.0, sonar_noise = 0.0;
@@ -74,7 +88,11 @@ int main(int argc, char** argv) {
   app.add_option("--scenario", scenario_name, "Scenario name (scenarios/NAME.toml) or file");
   app.add_option("--tcp", tcp_port, "Also serve the Pioneer on 127.0.0.1:PORT, as MobileSim does (off by default)")
       ->check(CLI::Range(1, 65535));
-  app.add_option("--firmware", firmware, "host: the firmware cores through the host port (qemu images: see docs/sil.md)");
+  app.add_option("--firmware", firmware,
+                 "host: the firmware cores through the host port; qemu:lm3s6965 or qemu:stm32f1: the cross-compiled "
+                 "images under qemu-system-arm (processor in the loop; --speed 1 or max)");
+  app.add_option("--qemu", qemu_program, "qemu-system-arm to run (default: from PATH)");
+  app.add_option("--image-dir", image_dir, "Directory with arcos-<board>.elf and ir-<board>.elf (default: the build tree's cross/<board>/images)");
   app.add_option("--fault", faults, "Faults from the start, e.g. pioneer:corrupt=0.01,drop=0.001,delay=0.001,delay_ms=50");
   app.add_option("--slip", slip, "Relative std. dev. of encoder travel per ms (odometry slip)")->check(CLI::Range(0.0, 1.0));
   app.add_option("--sonar-noise", sonar_noise, "Std. dev. of sonar ranges, metres")->check(CLI::Range(0.0, 1.0));
@@ -100,10 +118,37 @@ int main(int argc, char** argv) {
     return 2;
   }
   if (firmware != "host") {
-    std::cerr << "wmaze-sim: --firmware " << firmware
-              << ": only 'host' runs in this build (processor-in-the-loop under QEMU: see docs/sil.md)\n";
-    return 2;
+    std::string board;
+    try {
+      board = wmaze::sim::qemu_board_of(firmware);
+    } catch (const std::invalid_argument& e) {
+      std::cerr << "wmaze-sim: " << e.what() << '\n';
+      return 2;
+    }
+    if (o.speed > 0.0 && o.speed != 1.0) {
+      std::cerr << "wmaze-sim: --speed " << speed_text << " with --firmware " << firmware
+                << ": QEMU's clock runs at real time (1) or as fast as it can (max), not at a factor N\n";
+      return 2;
+    }
+    if (image_dir.empty()) image_dir = default_image_dir(board).string();
+    for (const char* image : {"arcos", "ir"}) {
+      const fs::path elf = fs::path(image_dir) / (std::string(image) + "-" + board + ".elf");
+      if (!fs::is_regular_file(elf)) {
+        std::cerr << "wmaze-sim: --firmware " << firmware << ": no image " << elf.string()
+                  << " (build the cross images: cmake --build build, or give --image-dir)\n";
+        return 2;
+      }
+    }
+    try {
+      qemu_program = wmaze::sim::find_qemu(qemu_program);
+    } catch (const wmaze::sim::QemuError& e) {
+      std::cerr << "wmaze-sim: --firmware " << firmware << ": " << e.what() << '\n';
+      return 2;
+    }
   }
+  o.firmware = firmware;
+  o.qemu_program = qemu_program;
+  o.qemu_image_dir = image_dir;
   try {
     for (const std::string& f : faults) parse_fault(f, o);
     o.scenario = wmaze::world::load_scenario(find_scenario(scenario_name));

@@ -6,7 +6,10 @@ if(TARGET wmaze_firmware_host AND TARGET wmaze_world AND TARGET wmaze_render)
     robot_body.cpp
     simulator.cpp
     tcp_read_probe.cpp
-    camera_server.cpp)
+    camera_server.cpp
+    simulator_qemu.cpp
+    qemu_board.cpp
+    qemu_backend.cpp)
   target_include_directories(wmaze_sim_devices PUBLIC ${PROJECT_SOURCE_DIR})
   target_link_libraries(wmaze_sim_devices
     PUBLIC wmaze_firmware_host wmaze_world wmaze_render

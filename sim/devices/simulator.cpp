@@ -23,6 +23,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "sim/devices/qemu_backend.hpp"
+
 namespace wmaze::sim {
 
 namespace fs = std::filesystem;
@@ -107,6 +109,7 @@ Simulator::Simulator(SimOptions options) : options_(std::move(options)), finder_
 }
 
 Simulator::~Simulator() {
+  qemu_.reset();  // the boards go first
   for (int fd : {camera_listen_, control_listen_, tcp_listen_, tcp_client_})
     if (fd >= 0) ::close(fd);
   for (auto* list : {&camera_clients_, &control_clients_})
@@ -160,6 +163,7 @@ void Simulator::start() {
   camera_listen_ = listen_unix(camera_path_);
   control_listen_ = listen_unix(control_path_);
   if (options_.tcp_port > 0) tcp_listen_ = listen_tcp(options_.tcp_port);
+  if (options_.firmware != "host") start_qemu();
 }
 
 std::string Simulator::status_json() const {
@@ -174,12 +178,13 @@ std::string Simulator::status_json() const {
   j["speed"] = options_.speed > 0 ? nlohmann::json(options_.speed) : nlohmann::json("max");
   j["scenario"] = options_.scenario.name;
   j["perception_size"] = finder_.size();
-  j["firmware"] = "host";
+  j["firmware"] = options_.firmware;
   j["pid"] = ::getpid();
   return j.dump();
 }
 
 bool Simulator::link_open(Device d) const {
+  if (qemu_) return qemu_->session_open(static_cast<int>(d));
   return d == Device::kPioneer ? server_->link().is_open() : board_->link().is_open();
 }
 
@@ -198,9 +203,10 @@ DeviceCounters Simulator::counters(Device d) const {
   DeviceCounters c;
   c.bytes_in = p.uart->bytes_in();
   c.bytes_out = p.uart->bytes_out();
-  c.frames = link.decoder_counters().frames;
-  c.rejected_bytes = link.decoder_counters().total_rejected_bytes();
-  c.bad_checksums = link.decoder_counters().spans(protocol::RejectCause::kBadChecksum);
+  const protocol::DecoderCounters& dc = qemu_ ? qemu_->received(static_cast<int>(d)) : link.decoder_counters();
+  c.frames = dc.frames;
+  c.rejected_bytes = dc.total_rejected_bytes();
+  c.bad_checksums = dc.spans(protocol::RejectCause::kBadChecksum);
   c.faults = p.uart->fault_counters();
   c.hang_ups = p.hang_ups;
   return c;
@@ -260,8 +266,8 @@ std::string Simulator::control(const std::string& line) {
       j["pose"] = {body_->pose().x_m, body_->pose().y_m, body_->pose().heading_rad};
       j["enabled"] = body_->enabled();
       j["wheels_mm_s"] = {body_->commanded().left_mm_s, body_->commanded().right_mm_s};
-      j["watchdog_tripped"] = server_->watchdog_tripped();
-      j["sips"] = server_->sips_sent();
+      j["watchdog_tripped"] = qemu_ ? qemu_->watchdog_tripped() : server_->watchdog_tripped();
+      j["sips"] = qemu_ ? qemu_->session_packets(0) : server_->sips_sent();
       j["camera_frames"] = frames_served_;
       j["camera_images"] = camera_server_->images_served();
       for (Device d : {Device::kPioneer, Device::kIr}) {
@@ -370,6 +376,9 @@ void Simulator::service_io_us(std::int64_t timeout_us) {
   // A client's read of a pty wakes the max-speed clock (its events are consumed in run()).
   for (const Port& p : ports_)
     if (p.pty.is_open() && p.pty.read_watch_fd() >= 0 && p.unread_output) fds.push_back({p.pty.read_watch_fd(), POLLIN, 0});
+  const std::size_t first_extra = fds.size();
+  for (int fd : extra_poll_fds_) fds.push_back({fd, POLLIN, 0});
+  extra_revents_.assign(extra_poll_fds_.size(), 0);
 
   const timespec ts{static_cast<time_t>(timeout_us / 1000000), static_cast<long>((timeout_us % 1000000) * 1000)};
   const int ready = ::ppoll(fds.data(), fds.size(), &ts, nullptr);
@@ -377,6 +386,7 @@ void Simulator::service_io_us(std::int64_t timeout_us) {
     for (Port& p : ports_) p.uart->set_readable(false);
     return;
   }
+  for (std::size_t i = 0; i < extra_poll_fds_.size(); ++i) extra_revents_[i] = fds[first_extra + i].revents;
   for (int i = 0; i < kDeviceCount; ++i) {
     Port& p = ports_[static_cast<std::size_t>(i)];
     const bool tcp_takes = i == 0 && tcp_client_ >= 0;
@@ -408,6 +418,10 @@ void Simulator::service_io_us(std::int64_t timeout_us) {
 }
 
 void Simulator::run(const std::atomic<bool>& stop) {
+  if (qemu_) {
+    run_qemu(stop);
+    return;
+  }
   const bool max_speed = options_.speed <= 0.0;
   const double speed = max_speed ? 1.0 : options_.speed;
   // Real-time pacing: virtual time follows the wall clock x speed from an anchor, re-anchored when the

@@ -23,6 +23,8 @@
 
 namespace wmaze::sim {
 
+class QemuBackend;
+
 enum class Device : std::uint8_t { kPioneer = 0, kIr = 1 };
 inline constexpr int kDeviceCount = 2;
 [[nodiscard]] const char* device_name(Device d);
@@ -37,6 +39,10 @@ struct SimOptions {
   std::uint64_t fault_seed = 1;
   // --speed max: how long (wall microseconds) the clock waits for a client's answer after it read a packet.
   int response_window_us = 150;
+  // "host": the cores through the host port; "qemu:<board>": the cross images under qemu-system-arm.
+  std::string firmware = "host";
+  std::string qemu_program;    // empty: qemu-system-arm from PATH
+  std::string qemu_image_dir;  // holds arcos-<board>.elf and ir-<board>.elf
 };
 
 struct DeviceCounters {
@@ -108,6 +114,9 @@ class Simulator {
   void check_tcp();
   [[nodiscard]] std::int64_t wall_ms() const;
   [[nodiscard]] static std::int64_t wall_us();
+  // The processor-in-the-loop backend (simulator_qemu.cpp).
+  void start_qemu();
+  void run_qemu(const std::atomic<bool>& stop);
 
   SimOptions options_;
   std::unique_ptr<RobotBody> body_;
@@ -128,6 +137,10 @@ class Simulator {
   std::vector<Client> camera_clients_, control_clients_;
   bool quit_ = false;
   std::uint64_t frames_served_ = 0;
+  std::unique_ptr<QemuBackend> qemu_;
+  // Further descriptors service_io polls (the QEMU sockets), and what it saw on them.
+  std::vector<int> extra_poll_fds_;
+  std::vector<short> extra_revents_;
 };
 
 }  // namespace wmaze::sim

@@ -60,10 +60,14 @@ TEST(InjectionLink, injected_sensors_reach_the_hal) {
   hal::SonarEcho echo;
   EXPECT_FALSE(sonar.collect(echo));
   sonar.fire(15);
+  EXPECT_FALSE(sonar.collect(echo));  // no echo until the simulator answers the PING
+  inject(uart, inject::id::kSonar, [](protocol::PacketWriter& w) { w.u8(15); w.u16(2600); });
+  dev.poll(1);
   ASSERT_TRUE(sonar.collect(echo));
   EXPECT_EQ(echo.disc, 15);
-  EXPECT_EQ(echo.range_mm, 2500);
-  EXPECT_EQ(dev.frames_received(), 4u);
+  EXPECT_EQ(echo.range_mm, 2600);
+  EXPECT_FALSE(sonar.collect(echo));  // one echo per ping
+  EXPECT_EQ(dev.frames_received(), 5u);
 }
 
 TEST(InjectionLink, wheel_commands_and_board_time_go_out_on_change_and_every_20_ms) {

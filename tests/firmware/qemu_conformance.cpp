@@ -137,6 +137,17 @@ struct Plant {
   std::uint32_t wheel_frames = 0;
   std::uint32_t steps = 0;
   std::uint8_t ir_sent = 0;
+  std::vector<std::uint8_t> echoes_due;  // pinged discs still to be answered
+
+  // A fired disc's echo: the board collects it once this SONAR frame arrives.
+  void answer_pings(Endpoint& link) {
+    for (const std::uint8_t disc : std::exchange(echoes_due, {})) {
+      link.send(inject::id::kSonar, [disc](protocol::PacketWriter& w) {
+        w.u8(disc);
+        w.u16(static_cast<std::uint16_t>(1000 + 100 * disc));
+      });
+    }
+  }
 
   void on_frame(const Frame& f) {
     protocol::PayloadReader r(f.payload);
@@ -159,6 +170,9 @@ struct Plant {
       ++wheel_frames;
     } else if (f.id == inject::id::kPing) {
       ++pings;
+      protocol::PayloadReader p(f.payload);
+      const std::uint8_t disc = p.u8();
+      if (p.ok() && disc < 16) echoes_due.push_back(disc);
     }
   }
   void step(Endpoint& link) {
@@ -238,6 +252,7 @@ class Session {
       pending_.push_back(std::move(f));
     }
     for (const Frame& f : link_.take()) plant.on_frame(f);
+    plant.answer_pings(link_);
     if (ms_since(last_plant_) >= 20.0) {
       plant.step(link_);
       last_plant_ = Clock::now();

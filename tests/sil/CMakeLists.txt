@@ -15,11 +15,20 @@ if(TARGET wmaze-sim AND TARGET wmaze_app)
   target_sources(sil_sim_test PRIVATE sim_test_main.cpp)
   target_compile_definitions(sil_sim_test PRIVATE
     WMAZE_SIM_PROGRAM="$<TARGET_FILE:wmaze-sim>"
+    WMAZE_PROGRAM="$<TARGET_FILE:wmaze>"
     WMAZE_TEST_CACHE_DIR="${PROJECT_BINARY_DIR}/cache")
-  add_dependencies(sil_sim_test wmaze-sim)
+  add_dependencies(sil_sim_test wmaze-sim wmaze)
   wmaze_warnings(sil_sim_test)
-  add_test(NAME sil_sim_test COMMAND sil_sim_test)
+  # The host-port backend, and the same suites against the cross images under QEMU (processor in the loop).
+  add_test(NAME sil_sim_test COMMAND sil_sim_test --gtest_filter=-*qemu*)
   set_tests_properties(sil_sim_test PROPERTIES TIMEOUT 300)
+  add_test(NAME sil_sim_qemu_test COMMAND sil_sim_test --gtest_filter=*qemu*)
+  set_tests_properties(sil_sim_qemu_test PROPERTIES TIMEOUT 300)
+  # wmaze-sim finds the images in build/cross/<board>/images: build them first (the ExternalProject of
+  # firmware/images/cross_builds.cmake); without the cross compiler or QEMU the qemu tests fail with the reason.
+  if(TARGET wmaze_cross_lm3s6965)
+    add_dependencies(sil_sim_test wmaze_cross_lm3s6965)
+  endif()
 endif()
 
 if(TARGET wmaze-sim AND TARGET wmaze_app)

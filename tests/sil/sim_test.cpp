@@ -9,7 +9,9 @@
 #include <asio/ip/tcp.hpp>
 #include <asio/read.hpp>
 #include <asio/write.hpp>
+#include <array>
 #include <cmath>
+#include <cstdio>
 #include <nlohmann/json.hpp>
 #include <numbers>
 
@@ -113,9 +115,34 @@ struct RawClient {
 
 nlohmann::json stat(const app::SimProcess& sim) { return nlohmann::json::parse(sim.control("stat")); }
 
+// "Same behaviour, same tests, either way": the suites below run against both backends of wmaze-sim, the firmware
+// cores through the host port and the cross-compiled images under qemu-system-arm (processor in the loop).
+class Firmware : public ::testing::TestWithParam<const char*> {
+ protected:
+  std::unique_ptr<app::SimProcess> start_sim(std::vector<std::string> args = {"--speed", "max"}) const {
+    args.insert(args.end(), {"--firmware", GetParam()});
+    return wmaze::start_sim(args);
+  }
+  [[nodiscard]] bool qemu() const { return std::string(GetParam()) != "host"; }
+};
+std::string backend_name(const ::testing::TestParamInfo<const char*>& info) {
+  std::string n = info.param;
+  for (char& c : n)
+    if (c == ':') c = '_';
+  return n;
+}
+#define WMAZE_BOTH_BACKENDS(suite)                                                                          \
+  INSTANTIATE_TEST_SUITE_P(Firmware, suite, ::testing::Values("host", "qemu:lm3s6965"), backend_name)
+class SimHandshake : public Firmware {};
+class SimWorld : public Firmware {};
+class SimFaults : public Firmware {};
+WMAZE_BOTH_BACKENDS(SimHandshake);
+WMAZE_BOTH_BACKENDS(SimWorld);
+WMAZE_BOTH_BACKENDS(SimFaults);
+
 // --- handshake and session (ARCOS.md §2.1, §2.2, §7.3, §7.4, §7.11) ---
 
-TEST(SimHandshake, aria_style_with_radio_junk_and_open_with_an_int) {
+TEST_P(SimHandshake, aria_style_with_radio_junk_and_open_with_an_int) {
   auto sim = start_sim();
   RawClient c(sim->pioneer());
   c.write({'W', 'M', 'S', '2', '\r'});
@@ -135,7 +162,7 @@ TEST(SimHandshake, aria_style_with_radio_junk_and_open_with_an_int) {
   EXPECT_EQ(c.sips(3).size(), 3u);
 }
 
-TEST(SimHandshake, p2os_style_bare_open_starts_and_bare_close_stops_the_sips) {
+TEST_P(SimHandshake, p2os_style_bare_open_starts_and_bare_close_stops_the_sips) {
   auto sim = start_sim();
   RawClient c(sim->pioneer());
   c.handshake();
@@ -147,7 +174,7 @@ TEST(SimHandshake, p2os_style_bare_open_starts_and_bare_close_stops_the_sips) {
   EXPECT_TRUE(c.next_sip().empty());
 }
 
-TEST(SimHandshake, a_new_client_takes_over_a_session_left_open) {
+TEST_P(SimHandshake, a_new_client_takes_over_a_session_left_open) {
   auto sim = start_sim();
   {
     RawClient old(sim->pioneer());
@@ -264,7 +291,7 @@ TEST(SimConformance, vel2_drives_the_wheels_in_both_encodings) {
 
 // --- motion, odometry, sonar, IR against the simulated world ---
 
-TEST(SimWorld, odometry_follows_the_commanded_velocities_and_the_true_pose) {
+TEST_P(SimWorld, odometry_follows_the_commanded_velocities_and_the_true_pose) {
   auto sim = start_sim();
   asio::io_context io;
   robot::ArcosOptions o;
@@ -298,7 +325,7 @@ TEST(SimWorld, odometry_follows_the_commanded_velocities_and_the_true_pose) {
   EXPECT_NEAR(static_cast<double>(t2->true_th - t1->true_th), 40.0, 2.5);
 }
 
-TEST(SimWorld, sonar_ranges_match_the_known_walls) {
+TEST_P(SimWorld, sonar_ranges_match_the_known_walls) {
   auto sim = start_sim();
   asio::io_context io;
   robot::ArcosClient c(io);
@@ -320,7 +347,7 @@ TEST(SimWorld, sonar_ranges_match_the_known_walls) {
   EXPECT_NEAR(c.state().sonar_m[11], 5.0, 1e-9);
 }
 
-TEST(SimWorld, the_ir_board_detects_the_platform_when_the_robot_is_over_it) {
+TEST_P(SimWorld, the_ir_board_detects_the_platform_when_the_robot_is_over_it) {
   auto sim = start_sim();
   asio::io_context io;
   robot::ArcosClient c(io);
@@ -343,7 +370,7 @@ TEST(SimWorld, the_ir_board_detects_the_platform_when_the_robot_is_over_it) {
   EXPECT_FALSE(ir.state().detected);
 }
 
-TEST(SimWorld, the_camera_socket_serves_the_blob_finder_vector) {
+TEST_P(SimWorld, the_camera_socket_serves_the_blob_finder_vector) {
   auto sim = start_sim();
   asio::io_context io;
   io::SimCamera cam(io);
@@ -357,7 +384,7 @@ TEST(SimWorld, the_camera_socket_serves_the_blob_finder_vector) {
 
 // --- watchdog, hang-up, faults ---
 
-TEST(SimFaults, the_watchdog_stops_the_robot_within_2_1_s_of_robot_time_after_silence) {
+TEST_P(SimFaults, the_watchdog_stops_the_robot_within_2_1_s_of_robot_time_after_silence) {
   auto sim = start_sim();
   asio::io_context io;
   robot::ArcosOptions o;
@@ -366,9 +393,16 @@ TEST(SimFaults, the_watchdog_stops_the_robot_within_2_1_s_of_robot_time_after_si
   robot::ArcosClient c(io, o);
   c.connect(sim->pioneer());
   c.sim_set_pose(-3.0, 0.0, 0.0);  // 7 m of room ahead
+  // Speed from odometry over half a second of SIPs (a SIP's own wheel speeds carry the encoder sampling: under QEMU
+  // the injected counts are 20 ms apart).
+  auto speed_mps = [&c] {
+    const double x0 = c.state().x_m;
+    c.wait_sips(5);
+    return (c.state().x_m - x0) / 0.5;
+  };
   c.vel(0.1);
-  c.wait_sips(10);
-  ASSERT_NEAR(c.state().left_mps, 0.1, 0.002);
+  c.wait_sips(5);
+  ASSERT_NEAR(speed_mps(), 0.1, 0.002);
   c.pulse();  // the last packet; robot time from here is counted in SIPs
   std::vector<double> x;  // odometry at each SIP after it
   for (int i = 0; i < 30; ++i) {
@@ -381,11 +415,11 @@ TEST(SimFaults, the_watchdog_stops_the_robot_within_2_1_s_of_robot_time_after_si
   EXPECT_TRUE(stat(*sim)["watchdog_tripped"].get<bool>());
   // A command revives it: the setpoints are resumed.
   c.pulse();
-  c.wait_sips(10);
-  EXPECT_NEAR(c.state().left_mps, 0.1, 0.002);
+  c.wait_sips(5);
+  EXPECT_NEAR(speed_mps(), 0.1, 0.002);
 }
 
-TEST(SimFaults, the_client_reconnects_after_a_hang_up) {
+TEST_P(SimFaults, the_client_reconnects_after_a_hang_up) {
   auto sim = start_sim();
   asio::io_context io;
   robot::ArcosClient c(io);
@@ -402,7 +436,7 @@ TEST(SimFaults, the_client_reconnects_after_a_hang_up) {
   EXPECT_GE(c.stats().reconnects, 1u);
 }
 
-TEST(SimFaults, tcp_serves_the_pioneer_as_mobilesim_does) {
+TEST_P(SimFaults, tcp_serves_the_pioneer_as_mobilesim_does) {
   // A free port: bind to 0, read it back, release it.
   const int probe = ::socket(AF_INET, SOCK_STREAM, 0);
   sockaddr_in a{};
@@ -441,9 +475,10 @@ app::RunOptions small_run(int training, int evaluation) {
   return o;
 }
 
-TEST(SimTraining, corrupted_bytes_at_1_percent_are_rejected_and_counted_and_training_completes) {
+TEST_P(SimFaults, corrupted_bytes_at_1_percent_are_rejected_and_counted_and_training_completes) {
   auto sim = start_sim({"--speed", "max", "--fault", "pioneer:corrupt=0.01", "--fault", "ir:corrupt=0.01"});
-  const app::RunOptions o = small_run(4, 2);
+  // QEMU runs at about a tenth of the host port's speed: fewer episodes there (test time).
+  const app::RunOptions o = qemu() ? small_run(1, 1) : small_run(4, 2);
   const app::Prepared p = app::prepare(o, app::load_named_scenario(o.scenario));
   app::DeviceOptions d;
   d.pioneer = sim->pioneer();
@@ -459,6 +494,29 @@ TEST(SimTraining, corrupted_bytes_at_1_percent_are_rejected_and_counted_and_trai
   const nlohmann::json s = stat(*sim);
   EXPECT_GT(s["pioneer"]["corrupted"].get<int>(), 0);
   EXPECT_GT(s["pioneer"]["rejected_bytes"].get<int>(), 0);
+}
+
+// The one-command form: `wmaze sim-run` starts wmaze-sim with the backend, trains through the ptys, stops it.
+TEST_P(SimFaults, sim_run_starts_the_simulator_trains_through_the_ptys_and_stops_it) {
+  const std::string out = ::testing::TempDir() + "/sim-run-" + backend_name({GetParam(), 0});
+  const std::string cmd = std::string(WMAZE_PROGRAM) + " sim-run --firmware " + GetParam() +
+                          " --training 1 --evaluation 1 --no-untrained --json --out " + out + " 2>&1";
+  FILE* pipe = ::popen(cmd.c_str(), "r");
+  ASSERT_NE(pipe, nullptr);
+  std::string text;
+  std::array<char, 4096> buf{};
+  for (std::size_t n; (n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0;) text.append(buf.data(), n);
+  const int status = ::pclose(pipe);
+  ASSERT_EQ(status, 0) << text;
+  const nlohmann::json j = nlohmann::json::parse(text.substr(text.find('{')), nullptr, false);
+  ASSERT_FALSE(j.is_discarded()) << text;
+  EXPECT_GE(j["steps"].get<int>(), 2);
+  EXPECT_GT(j["robot_s"].get<double>(), 1.0);
+  EXPECT_GT(j["pioneer"]["frames"].get<int>(), 10);
+  EXPECT_GT(j["ir"]["frames"].get<int>(), 10);
+  EXPECT_EQ(j["evaluation"]["episodes"].get<int>(), 1);
+  std::printf("  sim-run --firmware %s: %d steps, %.0f s robot time in %.1f s wall (%.0fx)\n", GetParam(),
+              j["steps"].get<int>(), j["robot_s"].get<double>(), j["wall_s"].get<double>(), j["real_time_factor"].get<double>());
 }
 
 TEST(SimTraining, learning_through_the_ptys_has_the_shape_of_the_in_process_simrobot) {

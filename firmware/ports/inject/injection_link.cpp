@@ -34,7 +34,10 @@ void InjectionLink::handle(std::uint8_t frame_id, std::span<const std::uint8_t> 
     }
     case id::kSonar: {
       std::size_t disc = r.u8();
-      while (r.remaining() >= 2 && disc < kDiscs) ranges_[disc++] = r.u16();
+      while (r.remaining() >= 2 && disc < kDiscs) {
+        if (pinging_ && disc == fired_) echoed_ = true;  // the answer to the disc in flight
+        ranges_[disc++] = r.u16();
+      }
       break;
     }
     case id::kIr:
@@ -48,7 +51,9 @@ void InjectionLink::handle(std::uint8_t frame_id, std::span<const std::uint8_t> 
       if (r.ok()) status_ = {(stalls & 1u) != 0, (stalls & 2u) != 0, front, rear, battery};
       break;
     }
-    default: break;  // not ours: ignored
+    default:  // not ours: the listener's, if any
+      if (listener_ != nullptr) listener_->frame(frame_id, payload);
+      break;
   }
 }
 
@@ -76,6 +81,7 @@ void InjectionLink::do_command(hal::WheelSpeeds speeds) {
 void InjectionLink::do_fire(std::uint8_t disc) {
   fired_ = disc;
   pinging_ = disc < kDiscs;
+  echoed_ = false;
   std::array<std::uint8_t, 8> out;
   protocol::PacketWriter w(out, id::kPing);
   w.u8(disc);
@@ -84,7 +90,9 @@ void InjectionLink::do_fire(std::uint8_t disc) {
 }
 
 bool InjectionLink::do_collect(hal::SonarEcho& out) {
-  if (!pinging_) return false;
+  // The echo is the first SONAR frame with this disc after the ping (a simulator answers the PING), as a real
+  // transducer's echo comes some milliseconds after the burst; without one the reading is lost at the next fire.
+  if (!pinging_ || !echoed_) return false;
   pinging_ = false;
   out = {fired_, ranges_[fired_]};
   return true;

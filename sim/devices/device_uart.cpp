@@ -5,16 +5,16 @@
 
 namespace wmaze::sim {
 
-std::size_t DeviceUart::mangle(std::span<std::uint8_t> bytes) {
+std::size_t DeviceUart::mangle(std::span<std::uint8_t> bytes, std::mt19937_64& rng) {
   if (!rates_.any()) return bytes.size();
   std::size_t n = 0;
   for (std::uint8_t b : bytes) {
-    if (chance(rates_.drop)) {
+    if (chance(rates_.drop, rng)) {
       ++counters_.dropped;
       continue;
     }
-    if (chance(rates_.corrupt)) {
-      b = static_cast<std::uint8_t>(b ^ (1u << (rng_() % 8)));
+    if (chance(rates_.corrupt, rng)) {
+      b = static_cast<std::uint8_t>(b ^ (1u << (rng() % 8)));
       ++counters_.corrupted;
     }
     bytes[n++] = b;
@@ -27,7 +27,7 @@ std::size_t DeviceUart::do_read(std::span<std::uint8_t> out) {
   const std::size_t n = transport_->read(out);
   if (n == 0) readable_ = false;
   bytes_in_ += n;
-  return mangle(out.first(n));
+  return mangle(out.first(n), rng_in_);
 }
 
 void DeviceUart::flush_delayed() {
@@ -54,11 +54,11 @@ std::size_t DeviceUart::do_write(std::span<const std::uint8_t> bytes) {
   while (done < bytes.size()) {
     const std::size_t take = std::min(buf.size(), bytes.size() - done);
     for (std::size_t i = 0; i < take; ++i) buf[i] = bytes[done + i];
-    const std::size_t n = mangle(std::span(buf.data(), take));
+    const std::size_t n = mangle(std::span(buf.data(), take), rng_);
     std::size_t direct = 0;  // bytes buf[0..direct) go out now, in one write
     for (std::size_t i = 0; i < n; ++i) {
       // Once one byte is held back, every later byte queues behind it (a line keeps byte order).
-      if (held_out_.empty() && !chance(rates_.delay)) {
+      if (held_out_.empty() && !chance(rates_.delay, rng_)) {
         buf[direct++] = buf[i];
       } else {
         if (held_out_.empty()) ++counters_.delayed;

@@ -27,7 +27,8 @@ struct FaultCounters {
 
 class DeviceUart final : public hal::Uart {
  public:
-  explicit DeviceUart(std::uint64_t fault_seed) : rng_(fault_seed) {}
+  // One seeded stream per direction, so which bytes are hit does not depend on how reads and writes interleave.
+  explicit DeviceUart(std::uint64_t fault_seed) : rng_(fault_seed), rng_in_(fault_seed ^ 0x9E3779B97F4A7C15ull) {}
 
   // nullptr: no client transport (bytes written are discarded, nothing is read).
   void set_transport(hal::Uart* transport) { transport_ = transport; }
@@ -51,13 +52,14 @@ class DeviceUart final : public hal::Uart {
   std::uint32_t do_dropped() const override { return transport_ ? transport_->dropped() : 0; }
 
   // Applies drop/corrupt to bytes in place; returns the new length.
-  std::size_t mangle(std::span<std::uint8_t> bytes);
-  bool chance(double p) { return p > 0.0 && uniform_(rng_) < p; }
+  std::size_t mangle(std::span<std::uint8_t> bytes, std::mt19937_64& rng);
+  bool chance(double p, std::mt19937_64& rng) { return p > 0.0 && uniform_(rng) < p; }
 
   hal::Uart* transport_ = nullptr;
   FaultRates rates_{};
   FaultCounters counters_{};
-  std::mt19937_64 rng_;
+  std::mt19937_64 rng_;     // device -> client (and delays)
+  std::mt19937_64 rng_in_;  // client -> device
   std::uniform_real_distribution<double> uniform_{0.0, 1.0};
   std::uint32_t now_ms_ = 0;
   bool readable_ = true;

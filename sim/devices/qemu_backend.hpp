@@ -73,6 +73,7 @@ class QemuBackend {
   [[nodiscard]] bool paused(int b) const { return boards_[static_cast<std::size_t>(b)].qemu.paused(); }
   [[nodiscard]] std::uint64_t pauses(int b) const { return boards_[static_cast<std::size_t>(b)].qemu.pauses(); }
   [[nodiscard]] const QemuOptions& options() const { return options_; }
+  [[nodiscard]] pid_t pid(int b) const { return boards_[static_cast<std::size_t>(b)].qemu.pid(); }
 
  private:
   struct Board {

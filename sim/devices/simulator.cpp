@@ -179,6 +179,7 @@ std::string Simulator::status_json() const {
   j["scenario"] = options_.scenario.name;
   j["perception_size"] = finder_.size();
   j["firmware"] = options_.firmware;
+  if (qemu_) j["qemu_pids"] = {qemu_->pid(0), qemu_->pid(1)};  // the ARCOS and IR boards' QEMU processes
   j["pid"] = ::getpid();
   return j.dump();
 }
@@ -269,6 +270,12 @@ std::string Simulator::control(const std::string& line) {
       j["watchdog_tripped"] = qemu_ ? qemu_->watchdog_tripped() : server_->watchdog_tripped();
       j["sips"] = qemu_ ? qemu_->session_packets(0) : server_->sips_sent();
       j["camera_frames"] = frames_served_;
+      if (qemu_) {
+        j["qemu"] = {{"board_ms", {qemu_->board_ms(0), qemu_->board_ms(1)}},
+                     {"pauses", {qemu_->pauses(0), qemu_->pauses(1)}},
+                     {"link_frames", {qemu_->link_frames(0), qemu_->link_frames(1)}},
+                     {"sim_commands", qemu_->sim_commands()}};
+      }
       j["camera_images"] = camera_server_->images_served();
       for (Device d : {Device::kPioneer, Device::kIr}) {
         const DeviceCounters c = counters(d);

@@ -5,7 +5,11 @@
 #include <vector>
 
 #include "firmware/ports/host/memory_uart.hpp"
+#include "firmware/core/link/link.hpp"
 #include "firmware/ports/inject/injection_link.hpp"
+#include "firmware/ports/inject/sim_relay.hpp"
+#include "wmaze/protocol/commands.hpp"
+#include "wmaze/protocol/server_packets.hpp"
 #include "wmaze/protocol/frame_decoder.hpp"
 #include "wmaze/protocol/wire.hpp"
 
@@ -105,6 +109,55 @@ TEST(InjectionLink, foreign_and_short_frames_change_nothing) {
   dev.poll(0);
   hal::Encoders& enc = dev;
   EXPECT_EQ(enc.counts(), (hal::EncoderCounts{0, 0}));
+}
+
+TEST(SimRelay, forwards_sim_commands_and_reports_the_injected_true_pose_after_the_next_sip) {
+  host::MemoryUart<1024> link_uart;    // the injection link (UART1)
+  host::MemoryUart<1024> client_uart;  // the client's link (UART0)
+  inject::InjectionLink dev(link_uart);
+  inject::SimRelay relay(link_uart);
+  dev.set_listener(&relay);
+  link::Link link(client_uart, arcos::kP3dxIdentity);
+  arcos::SimHook& hook = relay;
+  protocol::FrameDecoder link_decoder, client_decoder;
+
+  // SIM_SET_POSE goes to the simulator with its arguments as received.
+  const std::vector<std::uint8_t> pose_args{0, 0xDC, 0x05, 0, 0, 0x06, 0xFF, 0xFF, 0xFF, 0x5A, 0, 0, 0};
+  hook.command({protocol::command::kSimSetPose, pose_args}, link);
+  auto frames = drain(link_uart, link_decoder);
+  ASSERT_EQ(frames.size(), 1u);
+  EXPECT_EQ(frames[0].id, inject::id::kSim);
+  std::vector<std::uint8_t> want{protocol::command::kSimSetPose};
+  want.insert(want.end(), pose_args.begin(), pose_args.end());
+  EXPECT_EQ(frames[0].payload, want);
+
+  // SIM_STAT 1: forwarded too; no SIMSTAT until the simulator's TRUEPOSE is in, then one after the next SIP.
+  const std::vector<std::uint8_t> one{0x3B, 1, 0};
+  hook.command({protocol::command::kSimStat, one}, link);
+  EXPECT_EQ(drain(link_uart, link_decoder).size(), 1u);
+  hook.after_sip(link);
+  EXPECT_TRUE(drain(client_uart, client_decoder).empty());
+  inject(link_uart, inject::id::kTruePose, [](protocol::PacketWriter& w) {
+    w.s32(1500);
+    w.s32(-250);
+    w.s32(90);
+    w.u16(100);
+    w.u16(100);
+  });
+  dev.poll(0);
+  EXPECT_EQ(relay.true_x_mm(), 1500);
+  hook.after_sip(link);
+  std::vector<std::uint8_t> bytes(256);
+  const std::size_t n = client_uart.client_read(bytes);
+  bytes.resize(n);
+  ASSERT_GT(n, 3u);
+  protocol::SimStat stat;
+  ASSERT_EQ(protocol::decode_simstat(protocol::FrameView(bytes), stat), protocol::DecodeStatus::kOk);
+  EXPECT_EQ(stat.true_x, 1500);
+  EXPECT_EQ(stat.true_y, -250);
+  EXPECT_EQ(stat.true_th, 90);
+  hook.after_sip(link);  // SIM_STAT 1 is one packet
+  EXPECT_EQ(client_uart.client_pending(), 0u);
 }
 
 }  // namespace

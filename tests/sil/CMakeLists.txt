@@ -20,9 +20,9 @@ if(TARGET wmaze-sim AND TARGET wmaze_app)
   add_dependencies(sil_sim_test wmaze-sim wmaze)
   wmaze_warnings(sil_sim_test)
   # The host-port backend, and the same suites against the cross images under QEMU (processor in the loop).
-  add_test(NAME sil_sim_test COMMAND sil_sim_test --gtest_filter=-*qemu*)
+  add_test(NAME sil_sim_test COMMAND sil_sim_test --gtest_filter=-*qemu*:SimQemu.*)
   set_tests_properties(sil_sim_test PROPERTIES TIMEOUT 300)
-  add_test(NAME sil_sim_qemu_test COMMAND sil_sim_test --gtest_filter=*qemu*)
+  add_test(NAME sil_sim_qemu_test COMMAND sil_sim_test --gtest_filter=*qemu*:SimQemu.*)
   set_tests_properties(sil_sim_qemu_test PROPERTIES TIMEOUT 300)
   # wmaze-sim finds the images in build/cross/<board>/images: build them first (the ExternalProject of
   # firmware/images/cross_builds.cmake); without the cross compiler or QEMU the qemu tests fail with the reason.

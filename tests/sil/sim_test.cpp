@@ -5,6 +5,8 @@
 #include <netinet/in.h>
 #include <sys/socket.h>
 
+#include <sys/wait.h>
+
 #include <asio/io_context.hpp>
 #include <asio/ip/tcp.hpp>
 #include <asio/read.hpp>
@@ -12,8 +14,11 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <numbers>
+#include <thread>
 
 #include "device_run.hpp"
 #include "io/sim_camera.hpp"
@@ -498,7 +503,9 @@ TEST_P(SimFaults, corrupted_bytes_at_1_percent_are_rejected_and_counted_and_trai
 
 // The one-command form: `wmaze sim-run` starts wmaze-sim with the backend, trains through the ptys, stops it.
 TEST_P(SimFaults, sim_run_starts_the_simulator_trains_through_the_ptys_and_stops_it) {
-  const std::string out = ::testing::TempDir() + "/sim-run-" + backend_name({GetParam(), 0});
+  std::string dir = ::testing::TempDir() + "/sim-run-XXXXXX";
+  ASSERT_NE(::mkdtemp(dir.data()), nullptr);
+  const std::string out = dir + "/" + backend_name({GetParam(), 0});
   const std::string cmd = std::string(WMAZE_PROGRAM) + " sim-run --firmware " + GetParam() +
                           " --training 1 --evaluation 1 --no-untrained --json --out " + out + " 2>&1";
   FILE* pipe = ::popen(cmd.c_str(), "r");
@@ -517,6 +524,46 @@ TEST_P(SimFaults, sim_run_starts_the_simulator_trains_through_the_ptys_and_stops
   EXPECT_EQ(j["evaluation"]["episodes"].get<int>(), 1);
   std::printf("  sim-run --firmware %s: %d steps, %.0f s robot time in %.1f s wall (%.0fx)\n", GetParam(),
               j["steps"].get<int>(), j["robot_s"].get<double>(), j["wall_s"].get<double>(), j["real_time_factor"].get<double>());
+}
+
+// --- the QEMU backend's processes and errors ---
+
+bool process_running(pid_t pid) {
+  std::ifstream status("/proc/" + std::to_string(pid) + "/status");
+  std::string line;
+  while (std::getline(status, line)) {
+    if (line.rfind("State:", 0) == 0) return line.find('Z') == std::string::npos;  // a zombie has exited
+  }
+  return false;  // gone
+}
+
+TEST(SimQemu, the_qemu_boards_die_with_the_simulator_on_sigterm_and_on_sigkill) {
+  // SIGTERM: wmaze-sim kills and reaps its two QEMUs; SIGKILL: their PR_SET_PDEATHSIG takes them down.
+  for (const int sig : {SIGTERM, SIGKILL}) {
+    app::SimProcess sim(WMAZE_SIM_PROGRAM, {"--speed", "1", "--firmware", "qemu:lm3s6965"});
+    const std::vector<pid_t> boards = sim.status().at("qemu_pids").get<std::vector<pid_t>>();
+    ASSERT_EQ(boards.size(), 2u);
+    for (const pid_t p : boards) EXPECT_TRUE(process_running(p)) << p;
+    ASSERT_EQ(::kill(sim.status().at("pid").get<pid_t>(), sig), 0);
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+    while ((process_running(boards[0]) || process_running(boards[1])) && std::chrono::steady_clock::now() < deadline)
+      std::this_thread::sleep_for(milliseconds(20));
+    for (const pid_t p : boards) EXPECT_FALSE(process_running(p)) << "QEMU " << p << " outlived wmaze-sim (signal " << sig << ")";
+  }
+}
+
+int run_sim_status(const std::vector<std::string>& args) {
+  std::string cmd = WMAZE_SIM_PROGRAM;
+  for (const std::string& a : args) cmd += " '" + a + "'";
+  const int st = std::system((cmd + " >/dev/null 2>&1").c_str());
+  return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+TEST(SimQemu, a_missing_image_or_qemu_or_an_unknown_board_or_speed_n_is_refused_with_exit_code_2) {
+  EXPECT_EQ(run_sim_status({"--firmware", "qemu:lm3s6965", "--image-dir", ::testing::TempDir() + "/no-images"}), 2);
+  EXPECT_EQ(run_sim_status({"--firmware", "qemu:lm3s6965", "--qemu", ::testing::TempDir() + "/no-qemu"}), 2);
+  EXPECT_EQ(run_sim_status({"--firmware", "qemu:z80"}), 2);
+  EXPECT_EQ(run_sim_status({"--firmware", "qemu:lm3s6965", "--speed", "4"}), 2);
 }
 
 TEST(SimTraining, learning_through_the_ptys_has_the_shape_of_the_in_process_simrobot) {

@@ -23,7 +23,8 @@ if(TARGET wmaze-sim AND TARGET wmaze_app)
   add_test(NAME sil_sim_test COMMAND sil_sim_test --gtest_filter=-*qemu*:SimQemu.*)
   set_tests_properties(sil_sim_test PROPERTIES TIMEOUT 300)
   add_test(NAME sil_sim_qemu_test COMMAND sil_sim_test --gtest_filter=*qemu*:SimQemu.*)
-  set_tests_properties(sil_sim_qemu_test PROPERTIES TIMEOUT 300)
+  # Alone: two QEMUs and the client share the two cores (and would slow the timing of the other tests).
+  set_tests_properties(sil_sim_qemu_test PROPERTIES TIMEOUT 300 RUN_SERIAL ON)
   # wmaze-sim finds the images in build/cross/<board>/images: build them first (the ExternalProject of
   # firmware/images/cross_builds.cmake); without the cross compiler or QEMU the qemu tests fail with the reason.
   if(TARGET wmaze_cross_lm3s6965)

@@ -398,15 +398,15 @@ TEST_P(SimFaults, the_watchdog_stops_the_robot_within_2_1_s_of_robot_time_after_
   robot::ArcosClient c(io, o);
   c.connect(sim->pioneer());
   c.sim_set_pose(-3.0, 0.0, 0.0);  // 7 m of room ahead
-  // Speed from odometry over half a second of SIPs (a SIP's own wheel speeds carry the encoder sampling: under QEMU
-  // the injected counts are 20 ms apart).
+  // Speed from odometry over 1.5 s of SIPs, ending before the watchdog's 2 s (a SIP's own wheel speeds carry the
+  // encoder sampling: under QEMU the injected counts are 20 ms apart, 2 mm at 0.1 m/s).
   auto speed_mps = [&c] {
     const double x0 = c.state().x_m;
-    c.wait_sips(5);
-    return (c.state().x_m - x0) / 0.5;
+    c.wait_sips(15);
+    return (c.state().x_m - x0) / 1.5;
   };
   c.vel(0.1);
-  c.wait_sips(5);
+  c.wait_sips(3);
   ASSERT_NEAR(speed_mps(), 0.1, 0.002);
   c.pulse();  // the last packet; robot time from here is counted in SIPs
   std::vector<double> x;  // odometry at each SIP after it
@@ -420,7 +420,7 @@ TEST_P(SimFaults, the_watchdog_stops_the_robot_within_2_1_s_of_robot_time_after_
   EXPECT_TRUE(stat(*sim)["watchdog_tripped"].get<bool>());
   // A command revives it: the setpoints are resumed.
   c.pulse();
-  c.wait_sips(5);
+  c.wait_sips(3);
   EXPECT_NEAR(speed_mps(), 0.1, 0.002);
 }
 
@@ -483,7 +483,8 @@ app::RunOptions small_run(int training, int evaluation) {
 TEST_P(SimFaults, corrupted_bytes_at_1_percent_are_rejected_and_counted_and_training_completes) {
   auto sim = start_sim({"--speed", "max", "--fault", "pioneer:corrupt=0.01", "--fault", "ir:corrupt=0.01"});
   // QEMU runs at about a tenth of the host port's speed: fewer episodes there (test time).
-  const app::RunOptions o = qemu() ? small_run(1, 1) : small_run(4, 2);
+  app::RunOptions o = qemu() ? small_run(1, 1) : small_run(4, 2);
+  o.untrained = !qemu();
   const app::Prepared p = app::prepare(o, app::load_named_scenario(o.scenario));
   app::DeviceOptions d;
   d.pioneer = sim->pioneer();
@@ -491,7 +492,7 @@ TEST_P(SimFaults, corrupted_bytes_at_1_percent_are_rejected_and_counted_and_trai
   d.camera = sim->camera();
   const app::DeviceRunResult r = app::run_on_devices(o, p, d);
   ASSERT_TRUE(r.run.evaluation.has_value());
-  EXPECT_EQ(r.run.result.episodes.size(), static_cast<std::size_t>(o.evaluation * 2 + o.training));
+  EXPECT_EQ(r.run.result.episodes.size(), static_cast<std::size_t>(o.evaluation * (o.untrained ? 2 : 1) + o.training));
   EXPECT_GT(r.steps, 20u);
   // The host rejected what the simulator corrupted, and so did the device cores.
   EXPECT_GT(r.pioneer.bad_checksums + r.pioneer.rejected_bytes, 0u);

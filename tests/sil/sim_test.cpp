@@ -363,15 +363,20 @@ TEST_P(SimWorld, the_ir_board_detects_the_platform_when_the_robot_is_over_it) {
   ir.wait_statuses(3);
   EXPECT_FALSE(ir.platform());
   EXPECT_EQ(ir.state().active_mask, 0);
+  // Each IRSTATUS is 100 ms of the IR board's clock. Under QEMU that clock is held within a few tens of ms of the
+  // ARCOS board's (the pose change goes through it), but a busy machine delays the hold (QMP), so wait up to ten.
+  auto wait_for = [&ir](bool detected) {
+    for (int i = 0; i < 10 && (i < 3 || ir.state().detected != detected); ++i) ir.wait_statuses(1);
+  };
   c.sim_set_pose(-1.0, -1.5, 0.0);  // the platform's centre in scenarios/sim.toml
-  ir.wait_statuses(3);
+  wait_for(true);
   EXPECT_TRUE(ir.platform());
   EXPECT_TRUE(ir.state().detected);
   EXPECT_EQ(ir.state().active_mask, 0xF);
   EXPECT_EQ(ir.state().platform_events, 1u);
   EXPECT_EQ(ir.state().recovered, 0u);
   c.sim_set_pose(2.0, 2.0, 0.0);
-  ir.wait_statuses(3);
+  wait_for(false);
   EXPECT_FALSE(ir.state().detected);
 }
 

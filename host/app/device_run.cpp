@@ -8,10 +8,14 @@
 #include <iostream>
 
 #include "camera_perception.hpp"
+#include "io/dc1394_camera.hpp"
+#include "io/file_camera.hpp"
 #include "io/sim_camera.hpp"
 #include "io/usb_devices.hpp"
 #include "report.hpp"
 #include "robot/pioneer_robot.hpp"
+#include "vision/calibration.hpp"
+#include "vision/vision_config.hpp"
 
 namespace wmaze::app {
 
@@ -19,11 +23,23 @@ void add_device_options(CLI::App& cmd, DeviceOptions& d, bool with_paths) {
   if (with_paths) {
     cmd.add_option("--pioneer", d.pioneer, "Pioneer serial port: a tty path, VID:PID[/SERIAL] (see `wmaze devices`) or tcp:HOST:PORT (wmaze-sim --tcp, MobileSim)")->required();
     cmd.add_option("--ir", d.ir, "IR-board serial port: a tty path or VID:PID[/SERIAL]")->required();
-    cmd.add_option("--camera", d.camera, "Camera source: sim:PATH (wmaze-sim's camera socket)")->required();
+    cmd.add_option_function<std::vector<std::string>>(
+           "--camera",
+           [&d](const std::vector<std::string>& specs) {
+             d.camera = specs.front();
+             d.more_cameras.assign(specs.begin() + 1, specs.end());
+           },
+           "Camera source: sim:PATH (wmaze-sim's camera socket), or one per camera in the vector's order: "
+           "dc1394:[GUID|INDEX] (FireWire), files:DIR|VIDEO (replay); these go through the §3.4 pipeline")
+        ->required()
+        ->expected(1, 8);
+    cmd.add_option("--calibration", d.calibrations,
+                   "For dc1394/files cameras: the calibration file (wmaze vision calibrate), one for all or one per "
+                   "--camera");
   }
   cmd.add_flag("--vision", d.vision,
                "Perceive through the simulator's rendered camera images and the §3.4 panel pipeline instead of its "
-               "blob-finder vector");
+               "blob-finder vector (dc1394/files cameras always go through it)");
   cmd.add_option("--vision-config", d.vision_config, "With --vision: the pipeline's settings (default scenarios/vision/SCENARIO.toml)");
   cmd.add_option("--baud", d.baud, "Serial line rate of both devices")->default_val(9600);
   cmd.add_flag("--radio-preamble", d.radio_preamble, "Write ARIA's radio-modem string WMS2\\r before the handshake");
@@ -50,6 +66,58 @@ std::string resolve(const std::string& name, const char* what) {
   return *path;
 }
 
+// dc1394 / files cameras, each with its calibration, through the §3.4 pipeline; UsageError for bad input.
+std::unique_ptr<PipelinePerception> camera_perception(const DeviceOptions& d, const world::Scenario& s) {
+  std::vector<std::string> specs{d.camera};
+  specs.insert(specs.end(), d.more_cameras.begin(), d.more_cameras.end());
+  if (d.calibrations.empty()) {
+    throw UsageError("--camera " + d.camera + ": give --calibration FILE for it (wmaze vision calibrate makes one)");
+  }
+  if (d.calibrations.size() > 1 && d.calibrations.size() != specs.size()) {
+    throw UsageError("--calibration: give one file for all cameras or one per --camera (" + std::to_string(specs.size()) + "), not " +
+                     std::to_string(d.calibrations.size()));
+  }
+  std::vector<vision::CameraCalibration> calibrations;
+  try {
+    for (std::size_t i = 0; i < specs.size(); ++i) {
+      calibrations.push_back(vision::load_calibration(d.calibrations.size() == 1 ? d.calibrations[0] : d.calibrations[i]));
+    }
+  } catch (const std::exception& e) {
+    throw UsageError(std::string("--calibration: ") + e.what());
+  }
+  vision::VisionConfig config;
+  try {
+    config = vision_config_for(d.vision_config, s.name);
+  } catch (const std::exception& e) {
+    throw UsageError(std::string("--vision-config: ") + e.what());
+  }
+  if (config.bins_per_camera() * static_cast<int>(specs.size()) != s.perception_size()) {
+    throw UsageError(std::to_string(specs.size()) + " camera(s) x " + std::to_string(config.bins_per_camera()) + " bins (" + config.source +
+                     ") = " + std::to_string(config.bins_per_camera() * static_cast<int>(specs.size())) +
+                     " values, but scenario " + s.name + "'s perceptual vector has " + std::to_string(s.perception_size()));
+  }
+  std::vector<std::unique_ptr<io::CameraSource>> sources;
+  for (const std::string& spec_text : specs) {
+    io::CameraSpec spec;
+    try {
+      spec = io::parse_camera_spec(spec_text);
+    } catch (const io::CameraError& e) {
+      throw UsageError(std::string("--camera: ") + e.what());
+    }
+    switch (spec.kind) {
+      case io::CameraSpec::Kind::kDc1394:
+        sources.push_back(std::make_unique<io::Dc1394Camera>(spec.argument));
+        break;
+      case io::CameraSpec::Kind::kFiles:
+        sources.push_back(std::make_unique<io::FileCamera>(spec.argument));
+        break;
+      case io::CameraSpec::Kind::kSim:
+        throw UsageError("--camera " + spec_text + ": wmaze-sim's socket cannot be mixed with other cameras");
+    }
+  }
+  return std::make_unique<PipelinePerception>(config, std::move(sources), calibrations);
+}
+
 // The one robot, handed to the experiment for each trial in turn (threads = 1).
 class RobotRef final : public experiment::Robot {
  public:
@@ -68,9 +136,11 @@ class RobotRef final : public experiment::Robot {
 
 DeviceRunResult run_on_devices(const RunOptions& o, const Prepared& p, const DeviceOptions& d,
                                const experiment::ProgressFn& progress) {
-  if (!io::is_sim_camera_spec(d.camera))
-    throw UsageError("--camera " + d.camera + ": want sim:PATH (the camera endpoint wmaze-sim prints)");
   const world::Scenario& s = p.scenario.scenario;
+  // Real (or replayed) cameras through the pipeline; checked before any device is opened.
+  std::unique_ptr<PipelinePerception> pipeline;
+  if (!io::is_sim_camera_spec(d.camera)) pipeline = camera_perception(d, s);
+  else if (!d.more_cameras.empty()) throw UsageError("--camera " + d.camera + ": wmaze-sim's socket serves every camera; give it alone");
   asio::io_context io;
   robot::ArcosOptions ao;
   ao.session.baud = d.baud;
@@ -82,10 +152,9 @@ DeviceRunResult run_on_devices(const RunOptions& o, const Prepared& p, const Dev
   robot::ArcosClient arcos(io, ao);
   robot::IrClient ir(io, iro);
   io::SimCamera camera(io);
-  std::unique_ptr<PipelinePerception> pipeline;
-  if (d.vision) {
+  if (!pipeline && d.vision) {
     pipeline = sim_socket_perception(d.camera, vision_config_for(d.vision_config, s.name), s.name, s.perception_size());
-  } else {
+  } else if (!pipeline) {
     camera.connect(d.camera);
   }
   arcos.connect(resolve(d.pioneer, "pioneer"));
@@ -129,7 +198,9 @@ DeviceRunResult run_on_devices(const RunOptions& o, const Prepared& p, const Dev
   r.pioneer = arcos.stats();
   r.ir = ir.stats();
   r.ir_recovered = ir.state().recovered;
-  r.perception = pipeline ? "rendered images -> panel pipeline (" + pipeline->config().source + ")" : "blob-finder vector";
+  r.perception = !pipeline                         ? std::string("blob-finder vector")
+                 : io::is_sim_camera_spec(d.camera) ? "rendered images -> panel pipeline (" + pipeline->config().source + ")"
+                                                    : "camera images -> panel pipeline (" + pipeline->config().source + ")";
   r.camera_frames = pipeline ? pipeline->perceptions() : camera.frames();
   r.fixes = pioneer.fixes();
   r.fix_robot_s = pioneer.fix_robot_s();

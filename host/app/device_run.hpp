@@ -3,6 +3,7 @@
 
 #include <CLI/CLI.hpp>
 #include <string>
+#include <vector>
 
 #include "robot/arcos_client.hpp"
 #include "robot/ir_client.hpp"
@@ -14,7 +15,9 @@ namespace wmaze::app {
 struct DeviceOptions {
   std::string pioneer;  // tty path or VID:PID[/SERIAL]
   std::string ir;
-  std::string camera;   // sim:PATH (wmaze-sim's socket)
+  std::string camera;   // the first --camera: sim:PATH (wmaze-sim's socket), dc1394:[GUID|INDEX] or files:PATH
+  std::vector<std::string> more_cameras;  // further --camera sources (dc1394 / files), in the vector's order
+  std::vector<std::string> calibrations;  // for dc1394 / files cameras: one file for all, or one per camera
   bool vision = false;  // perceive through the simulator's rendered images and the §3.4 pipeline ('I'), not 'F'
   std::string vision_config;  // with vision: the pipeline's settings (default scenarios/vision/SCENARIO.toml)
   unsigned baud = 9600;

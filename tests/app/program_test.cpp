@@ -87,4 +87,37 @@ TEST(Program, train_writes_a_run_folder_and_a_json_summary) {
   fs::remove_all(dir);
 }
 
+// wmaze run with cameras of its own (FireWire, replayed files): the camera set is checked before any device is
+// opened, and a bad one exits 2 without a run folder.
+TEST(Program, run_with_files_cameras_wants_a_calibration_per_camera_and_the_scenarios_vector_size) {
+  const fs::path dir = scratch("run-cameras");
+  fs::create_directories(dir / "frames");
+  const std::string devices = "run --pioneer /dev/null --ir /dev/null --out " + (dir / "run").string();
+  const std::string cam = " --camera files:" + (dir / "frames").string();
+
+  Ran r = run(devices + cam);
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("give --calibration FILE"), std::string::npos) << r.output;
+
+  r = run(devices + cam + cam + cam + " --calibration a.yml --calibration b.yml");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("one per --camera (3), not 2"), std::string::npos) << r.output;
+
+  r = run(devices + cam + " --calibration " + (dir / "missing.yml").string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("missing.yml"), std::string::npos) << r.output;
+
+  // One camera with a valid calibration (the renderer's) is a third of the sim scenario's vector.
+  ASSERT_EQ(run("render --scenario sim --pose 1,-1,0 --out " + (dir / "render").string()).code, 0);
+  r = run(devices + cam + " --calibration " + (dir / "render" / "cam0.yml").string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("values, but scenario sim's perceptual vector has 54"), std::string::npos) << r.output;
+
+  r = run(devices + " --camera sim:" + (dir / "camera.sock").string() + cam);
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("give it alone"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "run"));
+  fs::remove_all(dir);
+}
+
 }  // namespace

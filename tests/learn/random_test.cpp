@@ -12,7 +12,7 @@ namespace wmaze::learn {
 namespace {
 
 TEST(GlibcRand, reproduces_recorded_rand_streams_for_three_seeds) {
-  const auto table = test::read_csv(std::string(WMAZE_SHARED_DIR) + "/conformance/wmtk/glibc_rand.csv");
+  const auto table = test::read_csv(std::string(WMAZE_WMTK_DATA_DIR) + "/glibc_rand.csv");
   ASSERT_EQ(table.rows.size(), 200U);
   for (const auto& [column, seed] : {std::pair{"srand_1", 1U}, {"srand_2008", 2008U}, {"srand_12345", 12345U}}) {
     GlibcRand rand(seed);

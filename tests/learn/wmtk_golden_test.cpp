@@ -15,7 +15,7 @@ namespace {
 
 constexpr double kTolerance = 1e-9;
 
-std::string golden(const std::string& file) { return std::string(WMAZE_SHARED_DIR) + "/conformance/wmtk/" + file; }
+std::string golden(const std::string& file) { return std::string(WMAZE_WMTK_DATA_DIR) + "/" + file; }
 
 // One learning call as our critic saw it, in the trace's columns.
 struct Row {

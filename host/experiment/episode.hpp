@@ -1,4 +1,4 @@
-// The episode loop exactly as LEARNING.md §2 describes it (the order the golden traces were recorded in).
+// The episode loop exactly as docs/learning.md §2.5 describes it (the order the golden traces were recorded in).
 #pragma once
 
 #include <Eigen/Core>

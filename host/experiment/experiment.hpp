@@ -20,7 +20,7 @@
 namespace wmaze::experiment {
 
 // wmtk: the critic (with `nonstationary.method` other than none: forgetting, adaptive rates...); td_mlp: the
-// TD(lambda) MLP on the raw perception (LEARNING.md §5).
+// TD(lambda) MLP on the raw perception (docs/learning.md §5).
 enum class LearnerKind { wmtk, naive_q, td_mlp };
 [[nodiscard]] const char* to_string(LearnerKind kind) noexcept;
 // project: the split seed streams with mt19937_64; glibc: one glibc rand() stream per trial in WMtk's order.

@@ -1,4 +1,4 @@
-// Place cells (LEARNING.md §6): a grid of cells over the arena; the active one is the nearest to the position.
+// Place cells (docs/learning.md §6): a grid of cells over the arena; the active one is the nearest to the position.
 #pragma once
 
 #include <stdexcept>

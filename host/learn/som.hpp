@@ -1,4 +1,4 @@
-// The self-organising map (LEARNING.md §1): codebook, best-matching unit, Kohonen training, errors, file format.
+// The self-organising map (docs/learning.md §1): codebook, best-matching unit, Kohonen training, errors, file format.
 #pragma once
 
 #include <Eigen/Core>

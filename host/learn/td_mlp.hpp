@@ -1,4 +1,4 @@
-// The TD(lambda) multilayer perceptron of thesis §3.8 / §4.2.1.5 (LEARNING.md §5): Q values from the raw perceptual
+// The TD(lambda) multilayer perceptron of thesis §3.8 / §4.2.1.5 (docs/learning.md §5): Q values from the raw perceptual
 // vector, no SOM; backpropagated TD error with an eligibility trace per weight.
 #pragma once
 

@@ -1,4 +1,4 @@
-// The WMtk critic as the thesis used it (LEARNING.md §2): one-slot store, linear optimistic critic with a shared
+// The WMtk critic as the thesis used it (docs/learning.md §2): one-slot store, linear optimistic critic with a shared
 // bias, epsilon-greedy over [empty, chunks..., held], Sarsa-like TD(lambda) with accumulating traces.
 #pragma once
 

@@ -1,4 +1,4 @@
-// robot::ArcosClient: session set-up as ARIA does it, then SIPs into ArcosState (ARCOS.md §2.2, §4.1).
+// robot::ArcosClient: session set-up as ARIA does it, then SIPs into ArcosState (docs/arcos.md §2.2, §4.1).
 #include "robot/arcos_client.hpp"
 
 #include <algorithm>

@@ -1,4 +1,4 @@
-// robot::ArcosClient: the host's ARCOS client (ARCOS.md): connect, OPEN, CONFIG, ENABLE, motion commands, PULSE,
+// robot::ArcosClient: the host's ARCOS client (docs/arcos.md): connect, OPEN, CONFIG, ENABLE, motion commands, PULSE,
 // SIPs parsed into a robot state with unwrapped odometry and a sonar table, reconnect after a lost link.
 #pragma once
 
@@ -81,7 +81,7 @@ class ArcosClient {
   bool pulse();
   bool command(std::uint8_t number);
   bool command_int(std::uint8_t number, std::int32_t value);
-  // MobileSim's extensions (ARCOS.md §3): true pose in mm and degrees; back to the start.
+  // MobileSim's extensions (docs/arcos.md §3): true pose in mm and degrees; back to the start.
   bool sim_set_pose(double x_m, double y_m, double heading_rad);
   bool sim_reset();
   // SIM_STAT 1 and its 0x62 reply; nullopt when the server sends none (a real robot).

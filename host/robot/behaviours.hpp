@@ -5,7 +5,7 @@
 
 namespace wmaze::robot {
 
-// P3-DX sonar ring (ARCOS.md §5) in the robot frame: +x forward, +y left; metres and radians.
+// P3-DX sonar ring (docs/arcos.md §5.2) in the robot frame: +x forward, +y left; metres and radians.
 struct SonarMount {
   double x_m;
   double y_m;

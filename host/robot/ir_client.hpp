@@ -1,4 +1,4 @@
-// robot::IrClient: the host's client of the IR platform detector (PROTOCOL.md): handshake, IRTHRESH, IRDEBOUNCE,
+// robot::IrClient: the host's client of the IR platform detector (docs/protocol.md §5): handshake, IRTHRESH, IRDEBOUNCE,
 // IRPERIOD, CONFIG; IRPLATFORM events latched, with the level-triggered IRSTATUS flag as the recovery for lost ones.
 #pragma once
 

@@ -1,4 +1,4 @@
-// robot::LinkSession: handshake as ARIA's asyncConnectHandler does it (ARCOS.md §2.2), frames dispatched after it.
+// robot::LinkSession: handshake as ARIA's asyncConnectHandler does it (docs/arcos.md §2.2), frames dispatched after it.
 #include "robot/link_session.hpp"
 
 #include <array>

@@ -1,4 +1,4 @@
-// robot::LinkSession: the client side of the session layer both devices share (ARCOS.md §2): a serial port,
+// robot::LinkSession: the client side of the session layer both devices share (docs/arcos.md §2): a serial port,
 // the frame decoder, the SYNC0/1/2 handshake with ARIA's retries, and dispatch of every later frame.
 #pragma once
 

@@ -65,7 +65,7 @@ class PanelPipeline {
   std::vector<PanelDetection> panels_;
 };
 
-// The perceptual vector of one or more cameras (EXPERIMENTS.md §3.5 bins): per camera, panels taken left to
+// The perceptual vector of one or more cameras (docs/experiments.md §2 bins): per camera, panels taken left to
 // right go, as their height in pixels, into the first empty bin of their colour; full colours drop the rest;
 // cameras are concatenated in the order given. out gets cameras * bins_per_camera() entries.
 void perceptual_vector(const VisionConfig& config, const std::vector<std::vector<PanelDetection>>& cameras,

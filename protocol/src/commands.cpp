@@ -10,7 +10,7 @@ namespace {
 using K = ArgKind;
 namespace c = command;
 
-// Numbers, names and argument kinds: ARCOS.md 3 (ARIA ArCommands.h, P3 manual), PROTOCOL.md (IR board).
+// Numbers, names and argument kinds: docs/arcos.md §3 (ARIA ArCommands.h, P3 manual), docs/protocol.md §5 (IR board).
 constexpr CommandInfo kCommands[] = {
     {c::kPulse, "PULSE", "SYNC0", K::kNone, "", "reset the watchdog (SYNC0 in the wait state)"},
     {c::kOpen, "OPEN", "SYNC1", K::kNone, "", "start servers and the SIP stream (SYNC1 in the wait state)"},

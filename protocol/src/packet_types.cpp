@@ -1,4 +1,4 @@
-// Names of the server packet types (ARCOS.md 4, PROTOCOL.md).
+// Names of the server packet types (docs/arcos.md §4, docs/protocol.md §5).
 #include "wmaze/protocol/packet_types.hpp"
 
 namespace wmaze::protocol {

@@ -1,4 +1,4 @@
-// sim::Pty: openpty + cfmakeraw on the slave (ARCOS.md §7.15); the symlink is replaced atomically.
+// sim::Pty: openpty + cfmakeraw on the slave (docs/arcos.md §7.15); the symlink is replaced atomically.
 #include "sim/devices/pty.hpp"
 
 #include <fcntl.h>

@@ -8,13 +8,13 @@
 
 namespace wmaze::world {
 
-// Sim rule, EXPERIMENTS.md "Avoidance, made precise": for every wall nearer than trigger_m
+// Sim rule, docs/experiments.md §3: for every wall nearer than trigger_m
 // (perpendicular distance of the centre), unless the heading already points at least away_rad away
 // from it, rotate in place to away_rad beyond parallel, turning the shorter way; in a corner, to a
 // heading that leaves every near wall. Returns true when it rotated (the step counts as an obstacle).
 bool avoid_walls(const Scenario& scenario, Pose& pose);
 
-// P3-DX sonar ring (ARCOS.md §5): position in the robot frame (+x forward, +y left) and heading.
+// P3-DX sonar ring (docs/arcos.md §5.2): position in the robot frame (+x forward, +y left) and heading.
 struct SonarMount {
   double x_m;
   double y_m;

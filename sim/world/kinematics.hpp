@@ -15,7 +15,7 @@ namespace wmaze::world {
                                      double turn_rate_rps, double t_max_s, double radius_m);
 
 // The shortest number of moves from start to strictly inside the platform when every move covers at most
-// step_length_m: the floor no learner can beat (EXPERIMENTS.md), ignoring headings and avoidance.
+// step_length_m: the floor no learner can beat (docs/experiments.md §7), ignoring headings and avoidance.
 [[nodiscard]] int floor_moves(Vec2 start, Vec2 goal, double platform_radius_m, double step_length_m);
 // The floor averaged over the scenario's starts (step length = fastest action x step time).
 [[nodiscard]] double floor_mean_moves(const Scenario& scenario);

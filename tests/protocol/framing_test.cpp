@@ -1,4 +1,4 @@
-// Checksum and frame encoder against the ARCOS.md golden vectors.
+// Checksum and frame encoder against the docs/arcos.md golden vectors.
 #include <gtest/gtest.h>
 
 #include "golden_vectors.hpp"

@@ -1,4 +1,4 @@
-// Every example packet of ARCOS.md (sections 1.2, 2.1, 3, 4.1, 4.3), as the bytes on the wire.
+// Every example packet of docs/arcos.md (§1.2, §2.1, §3, §4.1, §4.3), as the bytes on the wire.
 #pragma once
 
 #include <string_view>
@@ -6,7 +6,7 @@
 namespace wmaze::protocol::test {
 
 struct GoldenVector {
-  std::string_view name;  // what ARCOS.md calls it
+  std::string_view name;  // what docs/arcos.md calls it
   std::string_view hex;
 };
 

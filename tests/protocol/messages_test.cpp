@@ -1,4 +1,4 @@
-// The message layer: golden decodes of the ARCOS.md examples and round trips of every message.
+// The message layer: golden decodes of the docs/arcos.md examples and round trips of every message.
 #include <gtest/gtest.h>
 
 #include <random>
@@ -105,7 +105,7 @@ TEST(Commands, table_is_sorted_unique_and_names_round_trip) {
     EXPECT_EQ(wp::find_command(info.name), &info);
     EXPECT_EQ(wp::find_command(info.number), &info);
   }
-  // Every number ARCOS.md 3 lists, the simulator extensions and the IR board's three.
+  // Every number docs/arcos.md §3 lists, the simulator extensions and the IR board's three.
   for (int n : {0,   1,   2,   3,   4,   5,   6,   7,   8,   9,   10,  11,  12,  13,  15,  17,  18,  19,  20,
                 21,  22,  23,  26,  28,  29,  30,  32,  33,  35,  36,  37,  38,  39,  40,  41,  42,  43,  44,
                 45,  47,  48,  49,  50,  51,  52,  53,  55,  56,  58,  59,  60,  61,  62,  65,  66,  67,  68,
@@ -325,7 +325,7 @@ TEST(Sip, out_of_range_values_are_refused_by_the_encoder) {
 }
 
 wp::ConfigPacket real_p3dx_sh_config() {
-  // The real P3DX-SH sample of ARCOS.md 4.2 (first 13 fields) plus the other real values seen.
+  // The real P3DX-SH sample of docs/arcos.md §4.2 (first 13 fields) plus the other real values seen.
   wp::ConfigPacket c;
   c.robot_type.assign("Pioneer");
   c.subtype.assign("p3dx-sh");
@@ -562,7 +562,7 @@ TEST(PacketTypes, names_of_server_packets) {
 
 namespace {
 
-// The SIP tables against the offsets ARCOS.md 4.1 gives (from the 0xFA byte; the payload starts at 4).
+// The SIP tables against the offsets docs/arcos.md §4.1 gives (from the 0xFA byte; the payload starts at 4).
 TEST(Layouts, sip_field_offsets_match_arcos) {
   const std::span<const wp::Field<wp::StandardSip>> head(wp::kSipHeadFields);
   const std::vector<std::pair<const char*, std::size_t>> head_offsets = {

@@ -1,5 +1,5 @@
 # tests/sil: the host's serial side against fake devices on ptys, and wmaze-sim as a process (integration,
-# conformance of the emulated Pioneer with ARCOS.md §2.2 and §7, training through the ptys).
+# conformance of the emulated Pioneer with docs/arcos.md §2.2 and §7, training through the ptys).
 if(TARGET wmaze_robot)
   add_executable(sil_client_test client_test.cpp)
   target_include_directories(sil_client_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

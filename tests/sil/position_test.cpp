@@ -1,4 +1,4 @@
-// Positions through wmaze-sim: SIM_RESET's odometry (ARCOS.md §3) and the §3.3 wall-and-corner position fix.
+// Positions through wmaze-sim: SIM_RESET's odometry (docs/arcos.md §3) and the §3.3 wall-and-corner position fix.
 #include <gtest/gtest.h>
 
 #include <asio/io_context.hpp>
@@ -20,7 +20,7 @@ namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
-// A SIP position field (15 bits, ARCOS.md §4.1) as a signed value near 0.
+// A SIP position field (15 bits, docs/arcos.md §4.1) as a signed value near 0.
 int signed15(std::int64_t v) { return static_cast<int>((v & 0x7FFF) >= 0x4000 ? (v & 0x7FFF) - 0x8000 : (v & 0x7FFF)); }
 
 std::unique_ptr<app::SimProcess> start_sim(std::vector<std::string> args = {"--speed", "max"}) {
@@ -102,7 +102,7 @@ TEST(CornerGeometry, the_wall_line_fit_recovers_a_wall_from_readings_along_it) {
   EXPECT_FALSE(robot::fit_wall_line({samples[0], samples[1]}, 0.0).has_value());
 }
 
-// --- SIM_RESET (ARCOS.md §3: back to the start pose, odometry reset to 0,0,0) ---
+// --- SIM_RESET (docs/arcos.md §3: back to the start pose, odometry reset to 0,0,0) ---
 
 TEST(SimConformance, sim_reset_puts_the_body_at_the_start_and_the_next_sip_shows_odometry_0_0_0) {
   auto sim = start_sim();

@@ -1,4 +1,4 @@
-// Integration and conformance tests: wmaze-sim as a process, clients on its ptys (ARCOS.md §2.2, §7; PROTOCOL.md).
+// Integration and conformance tests: wmaze-sim as a process, clients on its ptys (docs/arcos.md §2.2, §7; docs/protocol.md §5).
 #include <gtest/gtest.h>
 
 #include <arpa/inet.h>
@@ -145,7 +145,7 @@ WMAZE_BOTH_BACKENDS(SimHandshake);
 WMAZE_BOTH_BACKENDS(SimWorld);
 WMAZE_BOTH_BACKENDS(SimFaults);
 
-// --- handshake and session (ARCOS.md §2.1, §2.2, §7.3, §7.4, §7.11) ---
+// --- handshake and session (docs/arcos.md §2.1, §2.2, §7.3, §7.4, §7.11) ---
 
 TEST_P(SimHandshake, aria_style_with_radio_junk_and_open_with_an_int) {
   auto sim = start_sim();
@@ -237,7 +237,7 @@ TEST(SimConformance, sips_fit_200_bytes_and_config_has_a_byte_count_under_128) {
   protocol::decode_config(protocol::FrameView(config), cp);
   EXPECT_EQ(cp.sip_cycle, 100);
   EXPECT_EQ(cp.watchdog, 2000);
-  EXPECT_EQ(cp.autobaud, 0);  // no HOSTBAUD exchange on a pty (ARCOS.md §7.12)
+  EXPECT_EQ(cp.autobaud, 0);  // no HOSTBAUD exchange on a pty (docs/arcos.md §7.12)
   c.write(frame(protocol::command::kConfig));  // CONFIG without its argument (p2os)
   EXPECT_FALSE(c.next(0x20).empty());
   c.sips(40);
@@ -282,7 +282,7 @@ TEST(SimConformance, vel2_drives_the_wheels_in_both_encodings) {
   asio::io_context io;
   robot::ArcosClient c(io);
   c.connect(sim->pioneer());
-  // left -5, right +10 units of 20 mm/s: ARIA sends 0x1B + magnitude, Player 0x3B + raw bytes (ARCOS.md §3).
+  // left -5, right +10 units of 20 mm/s: ARIA sends 0x1B + magnitude, Player 0x3B + raw bytes (docs/arcos.md §3).
   for (const Bytes& cmd : {Bytes{0xFA, 0xFB, 0x06, 0x20, 0x1B, 0xF6, 0x04, 0x16, 0x1F},
                            Bytes{0xFA, 0xFB, 0x06, 0x20, 0x3B, 0x0A, 0xFB, 0x2B, 0x36}}) {
     c.stop();

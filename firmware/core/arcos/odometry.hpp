@@ -23,7 +23,7 @@ class Odometry {
   float heading_deg() const;
   float distance_mm() const { return distance_mm_; }  // signed path length since power-up
 
-  // ARCOS wire encodings (ARCOS.md §4.1): x, y mod 2^15; theta in 4096ths of a turn in [-2048, 2047].
+  // ARCOS wire encodings (docs/arcos.md §4.1): x, y mod 2^15; theta in 4096ths of a turn in [-2048, 2047].
   std::uint16_t x_arcos() const;
   std::uint16_t y_arcos() const;
   std::int16_t th_arcos() const;

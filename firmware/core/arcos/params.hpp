@@ -1,4 +1,4 @@
-// The P3-DX-SH operating parameters of the ARCOS server (FLASH defaults and their top limits, ARCOS.md §4.2, §5).
+// The P3-DX-SH operating parameters of the ARCOS server (FLASH defaults and their top limits, docs/arcos.md §4.2, §5.1).
 #pragma once
 
 #include <cstdint>
@@ -6,12 +6,12 @@
 namespace wmaze::firmware::arcos {
 
 struct Params {
-  // Absolute maxima ("Top" values of the real P3DX-SH CONFIG sample, ARCOS.md §4.2).
+  // Absolute maxima ("Top" values of the real P3DX-SH CONFIG sample, docs/arcos.md §4.2).
   std::uint16_t trans_vel_top_mm_s = 1000;
   std::uint16_t rot_vel_top_deg_s = 360;
   std::uint16_t trans_acc_top_mm_s2 = 2000;
   std::uint16_t rot_acc_top_deg_s2 = 300;
-  // Working limits after OPEN (AMRISim session defaults clamped to the tops, ARCOS.md §5).
+  // Working limits after OPEN (AMRISim session defaults clamped to the tops, docs/arcos.md §5.1).
   std::uint16_t trans_vel_max_mm_s = 1000;
   std::uint16_t trans_accel_mm_s2 = 300;
   std::uint16_t trans_decel_mm_s2 = 300;

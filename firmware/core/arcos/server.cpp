@@ -47,7 +47,7 @@ Server::Server(const Devices& devices, const link::Identity& identity, SimHook* 
 }
 
 void Server::reset_session() {
-  // Operating parameters revert to the FLASH defaults on every OPEN and CLOSE (ARCOS.md §2.1 item 6).
+  // Operating parameters revert to the FLASH defaults on every OPEN and CLOSE (docs/arcos.md §2.1 item 6).
   params_ = Params{};
   motion_.e_stop();
   motion_.hold(false);
@@ -81,7 +81,7 @@ void Server::on_close(std::uint32_t) { reset_session(); }
 
 void Server::on_command(const link::Command& c, std::uint32_t) {
   if (watchdog_tripped_) {
-    // Communication is back: resume the last setpoints (ARCOS.md §2.1 item 5).
+    // Communication is back: resume the last setpoints (docs/arcos.md §2.1 item 5).
     watchdog_tripped_ = false;
     motion_.hold(false);
   }
@@ -143,7 +143,7 @@ void Server::on_command(const link::Command& c, std::uint32_t) {
     case cmd::kAdSel: adsel_ = static_cast<std::uint8_t>(arg & 0xFF); break;
     case cmd::kSimReset:
       // MobileSim: the board's hook puts the body back at its start, and the odometry restarts at 0, 0, 0
-      // (ARCOS.md §3). Without a simulator board a real ARCOS ignores it, and so does this one.
+      // (docs/arcos.md §3). Without a simulator board a real ARCOS ignores it, and so does this one.
       if (sim_hook_ != nullptr) {
         sim_hook_->command(c, link_);
         odometry_.reset_pose();
@@ -229,7 +229,7 @@ void Server::send_sip(std::uint32_t now_ms, const hal::DriveStatus& status) {
   sip.an_port = adsel_;
   sip.dig_in = 0xFF;  // no input pulled low
   sip.dig_out = digout_;
-  // Through FAULTFLAGS, as AMRISim sends (ARCOS.md §4.1).
+  // Through FAULTFLAGS, as AMRISim sends (docs/arcos.md §4.1).
   sip.battery_x10 = status.battery_dv;
   sip.charge_state = 0xFF;  // unknown
   sip.rot_vel = round_s16(rot_deg_s * 10.0f);
@@ -311,9 +311,9 @@ void Server::send_config() {
   c.front_bumps = 5;
   c.rear_bumps = 5;
   c.sonar_cycle = sonar_.cycle_ms();
-  c.autobaud = 0;  // no HOSTBAUD exchange (ARCOS.md §7.12)
+  c.autobaud = 0;  // no HOSTBAUD exchange (docs/arcos.md §7.12)
   c.ticks_mm = p.ticks_per_mm;
-  // Up to the PowerBot charge threshold (as AMRISim), so the byte count stays under 128 (ARCOS.md §7.1).
+  // Up to the PowerBot charge threshold (as AMRISim), so the byte count stays under 128 (docs/arcos.md §7.1).
   c.fields_present = 57;
   std::array<std::uint8_t, protocol::kMaxSendFrameBytes> out;
   link_.send({out.data(), protocol::encode_config(c, out)});

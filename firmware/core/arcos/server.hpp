@@ -43,7 +43,7 @@ struct Devices {
   hal::Sonar& sonar;
 };
 
-// ARCOS' answer to SYNC2 for this server (class Pioneer, subclass p3dx-sh, ARCOS.md §2.1).
+// ARCOS' answer to SYNC2 for this server (class Pioneer, subclass p3dx-sh, docs/arcos.md §2.1).
 inline constexpr link::Identity kP3dxIdentity{"wmaze", "Pioneer", "p3dx-sh"};
 
 class Server {

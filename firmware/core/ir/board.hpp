@@ -1,4 +1,4 @@
-// ir::Board: the IR platform detector core (PROTOCOL.md "IR platform detector"), driven by tick(now).
+// ir::Board: the IR platform detector core (docs/protocol.md §5), driven by tick(now).
 #pragma once
 
 #include <array>

@@ -12,7 +12,7 @@ struct Command {
   std::uint8_t id = 0;
   std::span<const std::uint8_t> payload;  // bytes after the ID (valid only while the command is handled)
 
-  // The first argument, when it is an int (an int type byte with missing bytes reads as 0, ARCOS.md §7.3).
+  // The first argument, when it is an int (an int type byte with missing bytes reads as 0, docs/arcos.md §7.3).
   bool has_int() const {
     const protocol::Arg arg = protocol::ArgReader(payload).next();
     return arg.usable() && arg.type == protocol::ArgType::kInt;

@@ -1,4 +1,4 @@
-// link::Link: the session layer both images share (ARCOS.md §2): wait state, SYNC0/1/2, OPEN/CLOSE/PULSE.
+// link::Link: the session layer both images share (docs/arcos.md §2): wait state, SYNC0/1/2, OPEN/CLOSE/PULSE.
 #pragma once
 
 #include <array>

@@ -14,7 +14,7 @@ namespace cmd = protocol::command;
 constexpr std::uint8_t kSip = protocol::packet::kSipStopped;
 constexpr std::uint8_t kSipMoving = protocol::packet::kSipMoving;
 
-// SIP payload offsets (after the ID byte, ARCOS.md §4.1).
+// SIP payload offsets (after the ID byte, docs/arcos.md §4.1).
 constexpr std::size_t kX = 0, kY = 2, kTh = 4, kLVel = 6, kRVel = 8, kBattery = 10, kStall = 11, kFlags = 15,
                       kSonarCount = 18, kReadings = 19;
 
@@ -453,7 +453,7 @@ void config_packet_reports_the_working_values(Checker& t) {
   rig.run(10);
   const Recorded* c = rig.client.rec.last(protocol::packet::kConfig);
   FW_REQUIRE(t, c != nullptr);
-  FW_EXPECT(t, rig.client.rec.last_frame_bytes() - 3u < 128u);  // byte count under 128 (ARCOS.md §7.1)
+  FW_EXPECT(t, rig.client.rec.last_frame_bytes() - 3u < 128u);  // byte count under 128 (docs/arcos.md §7.1)
   const auto d = c->data();
   FW_EXPECT(t, is_text(d, 0, "Pioneer"));
   FW_EXPECT(t, is_text(d, 8, "p3dx-sh"));

@@ -160,7 +160,7 @@ struct ArcosRig {
   void run(std::uint32_t ms) {
     for (std::uint32_t t = 0; t < ms; t += tick_ms) step();
   }
-  // The ARIA handshake (ARCOS.md §2.2), then OPEN 1; returns true when the device answered every step.
+  // The ARIA handshake (docs/arcos.md §2.2), then OPEN 1; returns true when the device answered every step.
   bool connect_like_aria() {
     server.tick(now_ms);
     client.raw("WMS2\r");

@@ -12,7 +12,7 @@
 
 namespace wmaze::protocol {
 
-// Command numbers (ARCOS.md 3; PROTOCOL.md for 100-102).
+// Command numbers (docs/arcos.md §3; docs/protocol.md §5 for 100-102).
 namespace command {
 inline constexpr std::uint8_t kPulse = 0, kOpen = 1, kClose = 2, kPolling = 3, kEnable = 4, kSetA = 5, kSetV = 6,
                               kSetO = 7, kMove = 8, kRotate = 9, kSetRv = 10, kVel = 11, kHead = 12, kDHead = 13,

@@ -1,4 +1,4 @@
-// CONFIGpac (0x20, reply to CONFIG): all 67 fields of ARCOS.md 4.2 as one table, in wire order.
+// CONFIGpac (0x20, reply to CONFIG): all 67 fields of docs/arcos.md §4.2 as one table, in wire order.
 #pragma once
 
 #include <cstddef>

@@ -1,4 +1,4 @@
-// The IR platform detector's packets (PROTOCOL.md): IRSTATUS 0x70, IRPLATFORM 0x71, IRCONFIG 0x72.
+// The IR platform detector's packets (docs/protocol.md §5): IRSTATUS 0x70, IRPLATFORM 0x71, IRCONFIG 0x72.
 #pragma once
 
 #include <cstddef>

@@ -63,7 +63,7 @@ std::uint8_t seraux_id(std::uint8_t port) noexcept;
 DecodeStatus decode_seraux(FrameView frame, SerAuxPacket& out) noexcept;
 std::size_t encode_seraux(const SerAuxPacket& packet, std::span<std::uint8_t> out) noexcept;
 
-// SIMSTAT: what AMRISim/MobileSim write (ARCOS.md 4.3). Fields after true_th are optional.
+// SIMSTAT: what AMRISim/MobileSim write (docs/arcos.md §4.3). Fields after true_th are optional.
 struct SimStat {
   std::int64_t reserved0 = 0, reserved1 = 0, flags = 0, sim_interval = 0, real_interval = 0, last_interval = 0,
                true_x = 0, true_y = 0, true_z = 0, true_th = 0, latitude = 0, longitude = 0, altitude = 0,

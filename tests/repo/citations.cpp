@@ -9,7 +9,7 @@ namespace wmaze::repo {
 namespace {
 const std::regex kHeading(R"(^#+\s+(\d+(?:\.\d+)*)\.?\s)");
 const std::string kRef = R"(§\d+(?:\.\d+)*)";
-// An owner ("docs/x.md ", "thesis ", or nothing), then one reference and any joined to it.
+// An owner (a doc's path, "thesis ", or nothing), then one reference and any joined to it.
 const std::regex kChain("(`?docs/([a-z_]+)\\.md`?\\s+|([Tt]hesis\\s+)|)(" + kRef + "(?:(?:, | and |-|/)" + kRef +
                         ")*)");
 const std::regex kRefOnly(kRef);

@@ -9,6 +9,8 @@ namespace wmaze::repo {
 namespace {
 
 const DocSections kDocs = {{"arcos", {"1", "3", "3.2"}}, {"world", {}}};
+// Citations assembled at run time, so that this file does not cite anything itself.
+const std::string kArcos = std::string("docs/") + "arcos.md";
 
 TEST(Citations, reads_numbered_headings_outside_code_fences) {
   EXPECT_EQ(numbered_headings("# Title\n## 1. One\n### 1.2 Two\n```\n## 9 not a heading\n```\n## Plain\n"),
@@ -16,15 +18,15 @@ TEST(Citations, reads_numbered_headings_outside_code_fences) {
 }
 
 TEST(Citations, a_section_the_doc_does_not_have_is_broken) {
-  EXPECT_TRUE(broken_citations("// see docs/arcos.md §3.2\n", "host/a.cpp", kDocs).empty());
-  const auto bad = broken_citations("ok\n// docs/arcos.md §2, §3\n", "host/a.cpp", kDocs);
+  EXPECT_TRUE(broken_citations("// see " + kArcos + " §3.2\n", "host/a.cpp", kDocs).empty());
+  const auto bad = broken_citations("ok\n// " + kArcos + " §2, §3\n", "host/a.cpp", kDocs);
   ASSERT_EQ(bad.size(), 1U);
   EXPECT_EQ(bad[0].line, 2);
-  EXPECT_EQ(bad[0].why, "docs/arcos.md has no section §2");
+  EXPECT_EQ(bad[0].why, kArcos + " has no section §2");
 }
 
 TEST(Citations, a_missing_doc_or_a_spec_name_is_broken) {
-  EXPECT_EQ(broken_citations("see docs/nowhere.md\n", "README.md", kDocs).size(), 1U);
+  EXPECT_EQ(broken_citations("see " + std::string("docs/") + "nowhere.md\n", "README.md", kDocs).size(), 1U);
   EXPECT_EQ(broken_citations(std::string("per ARCOS") + ".md §3\n", "host/a.cpp", kDocs).size(), 1U);
 }
 

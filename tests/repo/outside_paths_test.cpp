@@ -25,7 +25,7 @@ TEST(OutsidePaths, flags_a_climb_after_the_root_variable) {
 }
 
 TEST(OutsidePaths, flags_the_sibling_folder_and_the_workplace_by_name) {
-  EXPECT_EQ(outside_references("see `" + kSibling + "/spec/X.md`\n", "docs/a.md").size(), 1U);
+  EXPECT_EQ(outside_references("see `" + kSibling + "/spec/X.md`\n", "docs/A.md").size(), 1U);
   EXPECT_EQ(outside_references("data in /" "work/shared\n", "tests/x.cpp").size(), 1U);
   const auto refs = outside_references("line one\nread " + kSibling.substr(3) + "/conformance/y\n", "README.md");
   ASSERT_EQ(refs.size(), 1U);
@@ -34,7 +34,7 @@ TEST(OutsidePaths, flags_the_sibling_folder_and_the_workplace_by_name) {
 
 TEST(OutsidePaths, leaves_paths_inside_and_ellipses_alone) {
   EXPECT_TRUE(outside_references("cd \"$(dirname \"${BASH_SOURCE[0]}\")/..\"\n", ".ci/run").empty());
-  EXPECT_TRUE(outside_references("[readme](../README.md) and so on...\n", "docs/a.md").empty());
+  EXPECT_TRUE(outside_references("[readme](../README.md) and so on...\n", "docs/A.md").empty());
   EXPECT_TRUE(outside_references("#include \"../core/link.hpp\"\nfor i in 1..5\n", "firmware/ports/a.cpp").empty());
 }
 

@@ -5,6 +5,7 @@
 #include <sys/types.h>
 
 #include <chrono>
+#include <cstddef>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -17,6 +18,13 @@ class SimProcess {
  public:
   // Starts `program` with --link-dir and --status in a fresh temporary directory plus `args`, and waits
   // (at most `timeout`) for the status file. Throws std::runtime_error when it does not come up.
+  // The child dies with this process however it ends, and the temporary directory goes with them:
+  //  - SIGKILL (or any death) of this process: the child's parent-death signal is SIGTERM, and wmaze-sim removes
+  //    the directory it was told it owns (--own-link-dir) on its way out;
+  //  - SIGINT/SIGTERM/SIGHUP of this process: its handler stops and reaps the child first, then dies of the signal,
+  //    so whoever waits for this process finds both gone;
+  //  - a normal exit or an exception: the destructor.
+  // Construct it on the thread that lives as long as the run: the parent-death signal follows the creating thread.
   SimProcess(const std::filesystem::path& program, const std::vector<std::string>& args,
              std::chrono::milliseconds timeout = std::chrono::milliseconds(10000));
   SimProcess(const SimProcess&) = delete;
@@ -34,7 +42,10 @@ class SimProcess {
   int stop();
 
  private:
+  [[noreturn]] void fail(const std::string& message);
+
   pid_t pid_ = -1;
+  std::size_t slot_ = 0;  // where the signal handler finds pid_
   std::filesystem::path dir_;
   nlohmann::json status_;
 };

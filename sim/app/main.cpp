@@ -1,4 +1,6 @@
 // wmaze-sim: the software-in-the-loop simulator: the firmware cores on ptys against the simulated arena.
+#include <signal.h>
+
 #include <CLI/CLI.hpp>
 #include <atomic>
 #include <csignal>
@@ -7,6 +9,7 @@
 #include <fstream>
 #include <iostream>
 #include <string>
+#include <utility>
 
 #include "sim/devices/qemu_backend.hpp"
 #include "sim/devices/qemu_board.hpp"
@@ -15,7 +18,7 @@
 
 namespace {
 
-std::atomic<bool> g_stop{false};  // set by SIGINT/SIGTERM only
+std::atomic<bool> g_stop{false};  // set by SIGINT/SIGTERM/SIGHUP only
 extern "C" void on_signal(int) { g_stop.store(true); }
 
 namespace fs = std::filesystem;
@@ -73,6 +76,22 @@ fs::path default_image_dir(const std::string& board) {
   return fs::path(WMAZE_CROSS_DIR) / board / "images";
 }
 
+// --own-link-dir: the directory goes with this process on every way out of main (the caller may be dead by then:
+// its death signal is what ends this process).
+class OwnedDir {
+ public:
+  explicit OwnedDir(fs::path dir) : dir_(std::move(dir)) {}
+  OwnedDir(const OwnedDir&) = delete;
+  OwnedDir& operator=(const OwnedDir&) = delete;
+  ~OwnedDir() {
+    std::error_code ec;
+    if (!dir_.empty()) fs::remove_all(dir_, ec);
+  }
+
+ private:
+  fs::path dir_;
+};
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -82,7 +101,10 @@ int main(int argc, char** argv) {
   int tcp_port = 0;
   double slip = 0.0, sonar_noise = 0.0;
   std::uint64_t seed = 1;
+  bool own_link_dir = false;
   app.add_option("--link-dir", link_dir, "Make DIR/pioneer and DIR/ir symlinks to the ptys (and DIR/camera.sock, DIR/control.sock)");
+  app.add_flag("--own-link-dir", own_link_dir,
+               "Remove --link-dir when this program ends, however it ends (the caller made it for this run)");
   app.add_option("--status", status_file, "Write the status JSON here once everything is listening");
   app.add_option("--speed", speed_text, "Virtual time: 1 (real time), N (x real time) or max (as fast as the clients read)");
   app.add_option("--scenario", scenario_name, "Scenario name (scenarios/NAME.toml) or file");
@@ -103,6 +125,7 @@ int main(int argc, char** argv) {
     app.exit(e);
     return e.get_exit_code() == 0 ? 0 : 2;
   }
+  const OwnedDir owned(own_link_dir ? fs::path(link_dir) : fs::path());
 
   wmaze::sim::SimOptions o;
   try {
@@ -168,7 +191,15 @@ int main(int argc, char** argv) {
 
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
+  std::signal(SIGHUP, on_signal);
   std::signal(SIGPIPE, SIG_IGN);
+  // A caller may hand them over blocked (wmaze's SimProcess does, so that its death signal waits for these handlers).
+  sigset_t stops;
+  sigemptyset(&stops);
+  sigaddset(&stops, SIGINT);
+  sigaddset(&stops, SIGTERM);
+  sigaddset(&stops, SIGHUP);
+  ::sigprocmask(SIG_UNBLOCK, &stops, nullptr);
   try {
     wmaze::sim::Simulator sim(std::move(o));
     sim.start();

@@ -55,3 +55,15 @@ if(TARGET wmaze-sim AND TARGET wmaze_app AND TARGET wmaze_sim_devices)
   add_test(NAME sil_tcp_test COMMAND sil_tcp_test)
   set_tests_properties(sil_tcp_test PROPERTIES TIMEOUT 300)
 endif()
+
+if(TARGET wmaze-sim AND TARGET wmaze)
+  add_executable(sil_sim_run_signals_test sim_run_signals_test.cpp)
+  target_link_libraries(sil_sim_run_signals_test PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main)
+  target_compile_definitions(sil_sim_run_signals_test PRIVATE
+    WMAZE_PROGRAM="$<TARGET_FILE:wmaze>"
+    WMAZE_TEST_CACHE_DIR="${PROJECT_BINARY_DIR}/cache")
+  add_dependencies(sil_sim_run_signals_test wmaze-sim wmaze)
+  wmaze_warnings(sil_sim_run_signals_test)
+  add_test(NAME sil_sim_run_signals_test COMMAND sil_sim_run_signals_test)
+  set_tests_properties(sil_sim_run_signals_test PROPERTIES TIMEOUT 120)
+endif()

@@ -5,7 +5,7 @@
 
 namespace wmaze::sim {
 
-std::size_t DeviceUart::mangle(std::span<std::uint8_t> bytes, std::mt19937_64& rng) {
+std::size_t DeviceUart::mangle(std::span<std::uint8_t> bytes, world::Rng& rng) {
   if (!rates_.any()) return bytes.size();
   std::size_t n = 0;
   for (std::uint8_t b : bytes) {
@@ -14,7 +14,7 @@ std::size_t DeviceUart::mangle(std::span<std::uint8_t> bytes, std::mt19937_64& r
       continue;
     }
     if (chance(rates_.corrupt, rng)) {
-      b = static_cast<std::uint8_t>(b ^ (1u << (rng() % 8)));
+      b = static_cast<std::uint8_t>(b ^ (1u << rng.below(8)));
       ++counters_.corrupted;
     }
     bytes[n++] = b;

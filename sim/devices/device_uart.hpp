@@ -4,10 +4,10 @@
 
 #include <cstdint>
 #include <deque>
-#include <random>
 #include <span>
 
 #include "firmware/hal/uart.hpp"
+#include "sim/world/rng.hpp"
 
 namespace wmaze::sim {
 
@@ -52,15 +52,14 @@ class DeviceUart final : public hal::Uart {
   std::uint32_t do_dropped() const override { return transport_ ? transport_->dropped() : 0; }
 
   // Applies drop/corrupt to bytes in place; returns the new length.
-  std::size_t mangle(std::span<std::uint8_t> bytes, std::mt19937_64& rng);
-  bool chance(double p, std::mt19937_64& rng) { return p > 0.0 && uniform_(rng) < p; }
+  std::size_t mangle(std::span<std::uint8_t> bytes, world::Rng& rng);
+  static bool chance(double p, world::Rng& rng) { return p > 0.0 && rng.uniform() < p; }
 
   hal::Uart* transport_ = nullptr;
   FaultRates rates_{};
   FaultCounters counters_{};
-  std::mt19937_64 rng_;     // device -> client (and delays)
-  std::mt19937_64 rng_in_;  // client -> device
-  std::uniform_real_distribution<double> uniform_{0.0, 1.0};
+  world::Rng rng_;     // device -> client (and delays)
+  world::Rng rng_in_;  // client -> device
   std::uint32_t now_ms_ = 0;
   bool readable_ = true;
   struct Held {

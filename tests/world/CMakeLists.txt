@@ -4,6 +4,7 @@ add_executable(world_tests
   avoidance_test.cpp
   blob_finder_test.cpp
   scenario_test.cpp
+  rng_test.cpp
   world_test.cpp)
 target_link_libraries(world_tests PRIVATE wmaze_world GTest::gtest_main)
 target_compile_definitions(world_tests PRIVATE WMAZE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,6 +1,7 @@
 // cortex_m::BufferedUart: the hal::Uart of a bare-metal port: ring buffers filled/drained by the UART interrupt.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 
 #include "firmware/hal/uart.hpp"
@@ -20,7 +21,10 @@ class BufferedUart final : public hal::Uart {
 
   void on_irq() {
     while (Device::rx_ready()) {
-      if (!rx_.push(Device::rx_byte())) overruns_ = overruns_ + 1;
+      if (!rx_.push(Device::rx_byte())) {
+        // Only the ISR writes it, so a load and a store (no read-modify-write) count every overrun.
+        overruns_.store(overruns_.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
+      }
     }
     pump();
   }
@@ -52,12 +56,12 @@ class BufferedUart final : public hal::Uart {
     pump();
     return bytes.size();
   }
-  std::uint32_t do_dropped() const override { return overruns_ + overflows_; }
+  std::uint32_t do_dropped() const override { return overruns_.load(std::memory_order_relaxed) + overflows_; }
 
   RingBuffer<RxBytes> rx_;
   RingBuffer<TxBytes> tx_;
-  volatile std::uint32_t overruns_ = 0;
-  std::uint32_t overflows_ = 0;
+  std::atomic<std::uint32_t> overruns_{0};  // ISR: counts alone, nothing is published through it (relaxed)
+  std::uint32_t overflows_ = 0;            // main loop only
 };
 
 }  // namespace wmaze::firmware::cortex_m

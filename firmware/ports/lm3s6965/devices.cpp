@@ -1,6 +1,7 @@
 // lm3s6965 devices: ADC0 (IR levels), QEI0/QEI1 (wheel encoders), PWM generator 1 + direction lines (motors),
 // Timer1 + an edge interrupt (sonar time of flight); the pins are in docs/firmware.md.
 #include <array>
+#include <atomic>
 #include <cstdint>
 
 #include "firmware/ports/cortex_m/cortex_m.hpp"
@@ -52,7 +53,7 @@ class AdcIn final : public hal::AnalogIn {
       got = true;
     }
     if (!got) return;
-    latest_[step_] = static_cast<std::uint16_t>(sample);
+    latest_[step_].store(static_cast<std::uint16_t>(sample), std::memory_order_relaxed);
     step_ = static_cast<std::uint8_t>((step_ + 1u) % kChannels);
     // The sequencer is reprogrammed while disabled, between two triggers.
     reg(r::kAdcActss) = 0;
@@ -63,10 +64,11 @@ class AdcIn final : public hal::AnalogIn {
  private:
   std::uint8_t do_channels() const override { return kChannels; }
   std::uint8_t do_read(std::uint8_t channel) override {
-    return channel < kChannels ? hw::adc_level(latest_[channel], 10) : 0;
+    return channel < kChannels ? hw::adc_level(latest_[channel].load(std::memory_order_relaxed), 10) : 0;
   }
-  std::array<volatile std::uint16_t, kChannels> latest_{};
-  volatile std::uint8_t step_ = 0;
+  // Each sample stands alone (nothing is published through it): relaxed lock-free atomics, a plain STRH/LDRH.
+  std::array<std::atomic<std::uint16_t>, kChannels> latest_{};
+  std::uint8_t step_ = 0;  // the ISR's alone
 };
 
 // QEI0 (left: PhA0 PC4, PhB0 PC6) and QEI1 (right: PhA1 PE3, PhB1 PE2), all four edges counted, 32-bit
@@ -174,37 +176,42 @@ class TimedSonar final : public hal::Sonar {
 
   void on_echo_irq() {
     reg(r::kGpioD + r::kGpioIcr) = kEcho;
-    if (!listening_ || echoed_) return;
+    if (!listening_.load(std::memory_order_relaxed) || echoed_.load(std::memory_order_relaxed)) return;
     const std::uintptr_t t1 = r::timer(1);
     if ((reg(t1 + r::kTimerRis) & r::kTimerTatoris) != 0) return;  // after the timeout: out of range, ignored
-    remaining_counts_ = reg(t1 + r::kTimerTar);
-    echoed_ = true;
+    remaining_counts_.store(reg(t1 + r::kTimerTar), std::memory_order_relaxed);
+    std::atomic_signal_fence(std::memory_order_release);  // the count is in place before the flag says so
+    echoed_.store(true, std::memory_order_relaxed);
   }
 
  private:
   std::uint8_t do_discs() const override { return kSonarDiscs; }
 
   void do_fire(std::uint8_t disc) override {
+    // The echo interrupt cannot come between the flags and the registers that arm it (the critical section's
+    // barriers also keep the compiler from moving the flags' stores past it).
+    const cortex_m::CriticalSection lock;
     const std::uintptr_t t1 = r::timer(1);
     reg(r::gpio_data(r::kGpioD, kInit)) = 0;  // abandon the previous ping
     reg(t1 + r::kTimerCtl) = 0;
-    listening_ = false;
+    listening_.store(false, std::memory_order_relaxed);
     if (disc >= kSonarDiscs) return;
     disc_ = disc;
     reg(r::gpio_data(r::kGpioB, kSelectMask)) = static_cast<std::uint32_t>(disc) << 2;
-    echoed_ = false;
+    echoed_.store(false, std::memory_order_relaxed);
     reg(t1 + r::kTimerIcr) = r::kTimerTatoris;
     reg(t1 + r::kTimerTailr) = kTimeoutCounts;
-    listening_ = true;
+    listening_.store(true, std::memory_order_relaxed);
     reg(t1 + r::kTimerCtl) = r::kTimerCtlTaen;
     reg(r::gpio_data(r::kGpioD, kInit)) = kInit;
   }
 
   bool do_collect(hal::SonarEcho& out) override {
-    if (!listening_) return false;
+    if (!listening_.load(std::memory_order_relaxed)) return false;
     std::uint16_t range_mm = 0;
-    if (echoed_) {
-      const std::uint32_t remaining = remaining_counts_;
+    if (echoed_.load(std::memory_order_relaxed)) {
+      std::atomic_signal_fence(std::memory_order_acquire);  // the count is read after the flag that published it
+      const std::uint32_t remaining = remaining_counts_.load(std::memory_order_relaxed);
       const std::uint32_t elapsed = remaining > kTimeoutCounts ? 0 : kTimeoutCounts - remaining;
       range_mm = hw::echo_range_mm(elapsed / (r::kCoreHz / 1'000'000u), kSonarMaxRangeMm);
     } else if ((reg(r::timer(1) + r::kTimerRis) & r::kTimerTatoris) != 0) {
@@ -212,15 +219,17 @@ class TimedSonar final : public hal::Sonar {
     } else {
       return false;
     }
-    listening_ = false;
+    listening_.store(false, std::memory_order_relaxed);
     reg(r::gpio_data(r::kGpioD, kInit)) = 0;
     out = {disc_, range_mm};
     return true;
   }
 
-  volatile bool listening_ = false;
-  volatile bool echoed_ = false;
-  volatile std::uint32_t remaining_counts_ = 0;
+  // Shared with the echo ISR: lock-free atomics (an interrupt is a signal handler to the memory model), ordered by
+  // signal fences, which is all a single core needs (see cortex_m::RingBuffer).
+  std::atomic<bool> listening_{false};
+  std::atomic<bool> echoed_{false};
+  std::atomic<std::uint32_t> remaining_counts_{0};
   std::uint8_t disc_ = 0;
 };
 

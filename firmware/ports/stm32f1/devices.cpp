@@ -71,6 +71,7 @@ class AdcIn final : public hal::AnalogIn {
   std::uint8_t do_read(std::uint8_t channel) override {
     return channel < kChannels ? hw::adc_level(latest_[channel], 12) : 0;
   }
+  // volatile, not atomic: the DMA controller writes it, no code of ours, and each read must be a fresh load.
   std::array<volatile std::uint16_t, kChannels> latest_{};
 };
 

@@ -126,6 +126,18 @@ int main(int argc, char** argv) {
     return e.get_exit_code() == 0 ? 0 : 2;
   }
   const OwnedDir owned(own_link_dir ? fs::path(link_dir) : fs::path());
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  std::signal(SIGHUP, on_signal);
+  std::signal(SIGPIPE, SIG_IGN);
+  // From here on a stop signal only asks the loop to end (before it starts: at once), so the way out is main's.
+  // A caller may hand them over blocked (wmaze's SimProcess does, so that its death signal waits for these handlers).
+  sigset_t stops;
+  sigemptyset(&stops);
+  sigaddset(&stops, SIGINT);
+  sigaddset(&stops, SIGTERM);
+  sigaddset(&stops, SIGHUP);
+  ::sigprocmask(SIG_UNBLOCK, &stops, nullptr);
 
   wmaze::sim::SimOptions o;
   try {
@@ -189,17 +201,6 @@ int main(int argc, char** argv) {
   o.body.noise_seed = seed;
   o.fault_seed = seed;
 
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
-  std::signal(SIGHUP, on_signal);
-  std::signal(SIGPIPE, SIG_IGN);
-  // A caller may hand them over blocked (wmaze's SimProcess does, so that its death signal waits for these handlers).
-  sigset_t stops;
-  sigemptyset(&stops);
-  sigaddset(&stops, SIGINT);
-  sigaddset(&stops, SIGTERM);
-  sigaddset(&stops, SIGHUP);
-  ::sigprocmask(SIG_UNBLOCK, &stops, nullptr);
   try {
     wmaze::sim::Simulator sim(std::move(o));
     sim.start();

@@ -93,13 +93,15 @@ struct PhaseRun {
   int trial;
   int max_moves;
   const std::vector<PathRequest>* paths;
+  int redos;                  // how often a faulty episode may be run again
+  const EpisodeCheck* check;  // may be empty
 };
 
 void run_phase(const PhaseRun& run, const std::vector<EpisodeStart>& starts, Robot& robot,
-               const StateFunction& state_of, learn::Learner& learner, Eigen::VectorXf& perception,
+               const StateFunction& state_of, std::unique_ptr<learn::Learner>& learner, Eigen::VectorXf& perception,
                GoalState* goals, TrialResult& out, const std::function<void()>& on_episode) {
   const Phase phase = run.phase;
-  learner.set_learning(phase == Phase::training);
+  learner->set_learning(phase == Phase::training);
   std::vector<Pose> path;
   for (std::size_t e = 0; e < starts.size(); ++e) {
     if (goals != nullptr) {
@@ -110,21 +112,44 @@ void run_phase(const PhaseRun& run, const std::vector<EpisodeStart>& starts, Rob
       record = record || (p.trial == run.trial && p.phase == static_cast<int>(phase) &&
                           p.episode == static_cast<int>(e));
     }
-    path.clear();
-    const EpisodeOutcome o =
-        run_episode(robot, state_of, learner, starts[e].pose, run.max_moves, perception, record ? &path : nullptr);
     EpisodeRecord r;
     r.trial = run.trial;
     r.phase = phase;
     r.episode = static_cast<int>(e);
     r.start_index = starts[e].index;
     r.start = starts[e].pose;
+    r.goal_segment = goals != nullptr ? goals->segment : 0;
+    // The learner before the episode, to go back to when the episode turns out faulty.
+    const std::unique_ptr<learn::Learner> snapshot = run.redos > 0 ? learner->clone() : nullptr;
+    EpisodeOutcome o;
+    for (int attempt = 0;; ++attempt) {
+      path.clear();
+      std::string fault;
+      try {
+        o = run_episode(robot, state_of, *learner, starts[e].pose, run.max_moves, perception, record ? &path : nullptr);
+        r.moves = o.moves;
+        r.found = o.found;
+        if (run.check != nullptr && *run.check) fault = (*run.check)(r);
+      } catch (const EpisodeFault& f) {
+        fault = f.what();
+      }
+      if (fault.empty()) {
+        break;
+      }
+      const std::string where = std::string(to_string(phase)) + " episode " + std::to_string(e) + " of trial " +
+                                std::to_string(run.trial) + ": ";
+      if (attempt >= run.redos) {
+        throw EpisodeFault(where + fault +
+                           (run.redos > 0 ? " (after " + std::to_string(run.redos) + " redos)" : std::string()));
+      }
+      out.redos.push_back({run.trial, phase, static_cast<int>(e), fault});
+      learner = snapshot->clone();
+    }
     r.moves = o.moves;
     r.found = o.found;
     r.total_reward = o.total_reward;
     r.obstacles = o.obstacles;
     r.empty_choices = o.empty_choices;
-    r.goal_segment = goals != nullptr ? goals->segment : 0;
     out.episodes.push_back(r);
     if (record) {
       RecordedPath rp;
@@ -150,7 +175,7 @@ void run_phase(const PhaseRun& run, const std::vector<EpisodeStart>& starts, Rob
     // The last training episode's final reward, absorbed explicitly (the environment as at an episode start).
     learn::StepContext reset;
     reset.max_moves = run.max_moves;
-    learner.absorb_final(reset);
+    learner->absorb_final(reset);
   }
 }
 
@@ -162,7 +187,15 @@ std::vector<EpisodeRecord> run_trial(const ExperimentConfig& config, int trial, 
 }
 
 TrialResult run_trial_with_paths(const ExperimentConfig& config, int trial, Robot& robot,
-                                 const StateFunction& state_of, const std::function<void()>& on_episode) {
+                                 const StateFunction& state_of, const std::function<void()>& on_episode,
+                                 const EpisodeCheck& check) {
+  TrialResult out;
+  run_trial_into(config, trial, robot, state_of, on_episode, check, out);
+  return out;
+}
+
+void run_trial_into(const ExperimentConfig& config, int trial, Robot& robot, const StateFunction& state_of,
+                    const std::function<void()>& on_episode, const EpisodeCheck& check, TrialResult& out) {
   if (config.max_moves < 1 || config.training_episodes < 0 || config.evaluation_episodes < 0) {
     throw std::invalid_argument("experiment: max_moves >= 1 and non-negative episode counts required");
   }
@@ -201,25 +234,25 @@ TrialResult run_trial_with_paths(const ExperimentConfig& config, int trial, Robo
     goals_ptr = &goals;
   }
   Eigen::VectorXf perception(robot.perception_size());
-  TrialResult out;
   out.episodes.reserve(training.size() + 2 * evaluation.size());
+  const int redos = std::max(config.episode_redos, 0);
   if (untrained) {
     GoalState fixed = goals;  // the untrained level sees the first goal only
     fixed.schedule = nullptr;
-    run_phase({Phase::untrained, trial, config.max_moves, &config.record_paths}, evaluation, robot, state_of,
-              *untrained, perception, goals_ptr != nullptr ? &fixed : nullptr, out, on_episode);
+    run_phase({Phase::untrained, trial, config.max_moves, &config.record_paths, redos, &check}, evaluation, robot,
+              state_of, untrained, perception, goals_ptr != nullptr ? &fixed : nullptr, out, on_episode);
   }
-  run_phase({Phase::training, trial, config.max_moves, &config.record_paths}, training, robot, state_of, *learner,
-            perception, goals_ptr, out, on_episode);
+  run_phase({Phase::training, trial, config.max_moves, &config.record_paths, redos, &check}, training, robot,
+            state_of, learner, perception, goals_ptr, out, on_episode);
   GoalState last = goals;  // evaluation keeps the last goal
   last.schedule = nullptr;
-  run_phase({Phase::evaluation, trial, config.max_moves, &config.record_paths}, evaluation, robot, state_of,
-            *learner, perception, goals_ptr != nullptr ? &last : nullptr, out, on_episode);
-  return out;
+  run_phase({Phase::evaluation, trial, config.max_moves, &config.record_paths, redos, &check}, evaluation, robot,
+            state_of, learner, perception, goals_ptr != nullptr ? &last : nullptr, out, on_episode);
 }
 
 ExperimentResult run_experiment(const ExperimentConfig& config, const RobotFactory& make_robot,
-                                const StateFunction& state_of, const ProgressFn& progress) {
+                                const StateFunction& state_of, const ProgressFn& progress, const EpisodeCheck& check,
+                                ExperimentResult* finished) {
   if (config.trials < 1) {
     throw std::invalid_argument("experiment: trials must be >= 1");
   }
@@ -253,7 +286,7 @@ ExperimentResult run_experiment(const ExperimentConfig& config, const RobotFacto
         if (!robot) {
           throw std::runtime_error("experiment: the robot factory returned no robot for trial " + std::to_string(t));
         }
-        per_trial[static_cast<std::size_t>(t)] = run_trial_with_paths(config, t, *robot, state_of, on_episode);
+        run_trial_into(config, t, *robot, state_of, on_episode, check, per_trial[static_cast<std::size_t>(t)]);
         if (progress) {
           const std::scoped_lock lock(progress_mutex);
           ++state.trials_done;
@@ -275,16 +308,20 @@ ExperimentResult run_experiment(const ExperimentConfig& config, const RobotFacto
     }
     worker();
   }
-  if (error) {
-    std::rethrow_exception(error);
-  }
   ExperimentResult result;
   result.trials = config.trials;
   for (auto& rows : per_trial) {
     result.episodes.insert(result.episodes.end(), rows.episodes.begin(), rows.episodes.end());
+    result.redos.insert(result.redos.end(), rows.redos.begin(), rows.redos.end());
     for (auto& p : rows.paths) {
       result.paths.push_back(std::move(p));
     }
+  }
+  if (error) {
+    if (finished != nullptr) {
+      *finished = std::move(result);
+    }
+    std::rethrow_exception(error);
   }
   return result;
 }

@@ -69,6 +69,11 @@ struct ExperimentConfig {
   int threads = 0;  // 0: all cores
   std::vector<GoalMove> goal_schedule;  // sorted by episode; empty: the robot's own platform throughout
   std::vector<PathRequest> record_paths;
+  // A faulty episode (the robot threw EpisodeFault, or episode_check says it cannot be a result) is run again up
+  // to this many times, from the same start with the learner as it was before the episode (a snapshot: weights,
+  // traces, pending reward and the stream's position), so the faulty run leaves no trace in the learner. 0: the
+  // first fault ends the trial (the EpisodeFault propagates).
+  int episode_redos = 0;
 };
 
 enum class Phase { untrained, training, evaluation };
@@ -86,6 +91,18 @@ struct EpisodeRecord {
   int obstacles = 0;
   int empty_choices = 0;
   int goal_segment = 0;  // how many goal moves after episode 0 happened before this episode (0: the first goal)
+};
+
+// Why an episode cannot be a result (e.g. found in fewer moves than the geometric floor allows from its start);
+// empty when it can. Set on the experiment by whoever knows the world (the floor is geometry of the scenario).
+using EpisodeCheck = std::function<std::string(const EpisodeRecord&)>;
+
+// An episode discarded as faulty and run again.
+struct EpisodeRedo {
+  int trial = 0;
+  Phase phase = Phase::training;
+  int episode = 0;
+  std::string reason;
 };
 
 struct RecordedPath {
@@ -115,12 +132,14 @@ struct ExperimentResult {
   std::vector<EpisodeRecord> episodes;  // ordered by trial, then phase (untrained, training, evaluation), episode
   int trials = 0;
   std::vector<RecordedPath> paths;  // ordered by trial, then as requested
+  std::vector<EpisodeRedo> redos;   // ordered by trial, then as they happened
 };
 
-// The trial's part of a run: its episodes and recorded paths.
+// The trial's part of a run: its episodes, recorded paths and redone episodes.
 struct TrialResult {
   std::vector<EpisodeRecord> episodes;
   std::vector<RecordedPath> paths;
+  std::vector<EpisodeRedo> redos;
 };
 
 // One trial: untrained evaluation (optional), training, explicit absorb of the last reward, evaluation.
@@ -130,10 +149,17 @@ struct TrialResult {
 // The same, with the paths the config asks to record for this trial.
 [[nodiscard]] TrialResult run_trial_with_paths(const ExperimentConfig& config, int trial, Robot& robot,
                                                const StateFunction& state_of,
-                                               const std::function<void()>& on_episode = {});
+                                               const std::function<void()>& on_episode = {},
+                                               const EpisodeCheck& check = {});
+// The same into `out`, which holds the episodes finished so far when it throws.
+void run_trial_into(const ExperimentConfig& config, int trial, Robot& robot, const StateFunction& state_of,
+                    const std::function<void()>& on_episode, const EpisodeCheck& check, TrialResult& out);
 
-// All trials, in parallel on config.threads threads; bit-identical whatever the thread count.
+// All trials, in parallel on config.threads threads; bit-identical whatever the thread count. Every episode is
+// passed to `check` (when set). When a trial throws, the episodes finished until then go to *finished (when
+// given) and the error is rethrown.
 [[nodiscard]] ExperimentResult run_experiment(const ExperimentConfig& config, const RobotFactory& make_robot,
-                                              const StateFunction& state_of, const ProgressFn& progress = {});
+                                              const StateFunction& state_of, const ProgressFn& progress = {},
+                                              const EpisodeCheck& check = {}, ExperimentResult* finished = nullptr);
 
 }  // namespace wmaze::experiment

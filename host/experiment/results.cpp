@@ -234,7 +234,8 @@ nlohmann::json to_json(const PhaseSummary& s) {
 }
 
 void write_run_folder(const std::filesystem::path& folder, const ExperimentConfig& config,
-                      const ExperimentResult& result, const nlohmann::json& extra) {
+                      const ExperimentResult& result, const nlohmann::json& extra,
+                      const nlohmann::json& summary_extra) {
   const auto params_path = folder / "parameters.json";
   const auto episodes_path = folder / "episodes.csv";
   const auto summary_path = folder / "summary.json";
@@ -269,7 +270,9 @@ void write_run_folder(const std::filesystem::path& folder, const ExperimentConfi
   for (const auto& s : summarise_all(result)) {
     phases.push_back(to_json(s));
   }
-  write(summary_path, nlohmann::json{{"trials", result.trials}, {"phases", phases}}.dump(2) + "\n");
+  nlohmann::json summary{{"trials", result.trials}, {"phases", phases}};
+  summary.update(summary_extra);
+  write(summary_path, summary.dump(2) + "\n");
   if (!result.paths.empty()) {
     // One row per pose: the start (step 0), then after every move.
     std::string paths = "trial,phase,episode,goal_x_m,goal_y_m,moves,found,step,x_m,y_m,heading_rad\n";

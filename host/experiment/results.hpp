@@ -37,8 +37,10 @@ struct PhaseSummary {
 [[nodiscard]] nlohmann::json to_json(const PhaseSummary& summary);
 
 // Writes folder/parameters.json (to_json(config) merged with `extra`, e.g. the scenario), folder/episodes.csv,
-// folder/summary.json and, when paths were recorded, folder/paths.csv. Creates the folder; refuses (std::runtime_error, nothing written) if any of the files exist.
+// folder/summary.json (merged with `summary_extra`, e.g. a device run's status and link counters) and, when paths
+// were recorded, folder/paths.csv. Creates the folder; refuses (std::runtime_error, nothing written) if any of the files exist.
 void write_run_folder(const std::filesystem::path& folder, const ExperimentConfig& config,
-                      const ExperimentResult& result, const nlohmann::json& extra = nlohmann::json::object());
+                      const ExperimentResult& result, const nlohmann::json& extra = nlohmann::json::object(),
+                      const nlohmann::json& summary_extra = nlohmann::json::object());
 
 }  // namespace wmaze::experiment

@@ -13,6 +13,13 @@ struct Pose {
   double heading_rad = 0.0;
 };
 
+// Thrown by a robot when the episode under way cannot be a result (a link outage cut an action short, the platform
+// was reported away from it...): the experiment discards the episode and, when it may, runs it again.
+class EpisodeFault : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 // What one action did to the robot, as its sensors tell it.
 struct StepOutcome {
   bool obstacle = false;  // the avoidance behaviour ran during this step

@@ -33,6 +33,8 @@ class Learner {
   [[nodiscard]] virtual double last_reward() const = 0;
   // A copy with its own stream, e.g. for the evaluation with the trial's initial weights.
   [[nodiscard]] virtual std::unique_ptr<Learner> clone_with_stream(RandomStream stream) const = 0;
+  // A copy of everything, the stream's position included: a snapshot to go back to (an episode run again).
+  [[nodiscard]] virtual std::unique_ptr<Learner> clone() const = 0;
   [[nodiscard]] virtual std::string name() const = 0;
 };
 

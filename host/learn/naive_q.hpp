@@ -39,6 +39,7 @@ class NaiveQLearner final : public Learner {
   void set_learning(bool on) override { learning_ = on; }
   [[nodiscard]] double last_reward() const override { return last_reward_; }
   [[nodiscard]] std::unique_ptr<Learner> clone_with_stream(RandomStream stream) const override;
+  [[nodiscard]] std::unique_ptr<Learner> clone() const override { return std::make_unique<NaiveQLearner>(*this); }
   [[nodiscard]] std::string name() const override { return "naive_q"; }
 
   [[nodiscard]] double q(int state, int action) const noexcept {

@@ -63,6 +63,7 @@ class NonStationaryLearner final : public Learner {
   void set_learning(bool on) override { critic_.set_learning(on); }
   [[nodiscard]] double last_reward() const override { return critic_.last_reward(); }
   [[nodiscard]] std::unique_ptr<Learner> clone_with_stream(RandomStream stream) const override;
+  [[nodiscard]] std::unique_ptr<Learner> clone() const override { return std::make_unique<NonStationaryLearner>(*this); }
   [[nodiscard]] std::string name() const override;
 
   [[nodiscard]] const WmtkCritic& critic() const noexcept { return critic_; }

@@ -59,6 +59,7 @@ class TdMlpLearner final : public Learner {
   void set_learning(bool on) override { learning_ = on; }
   [[nodiscard]] double last_reward() const override { return last_reward_; }
   [[nodiscard]] std::unique_ptr<Learner> clone_with_stream(RandomStream stream) const override;
+  [[nodiscard]] std::unique_ptr<Learner> clone() const override { return std::make_unique<TdMlpLearner>(*this); }
   [[nodiscard]] std::string name() const override;
 
   // Q(x, a) for every action at the last observed perception (current weights).

@@ -169,6 +169,7 @@ class WmtkLearner final : public Learner {
     copy->critic_.set_stream(stream);
     return copy;
   }
+  [[nodiscard]] std::unique_ptr<Learner> clone() const override { return std::make_unique<WmtkLearner>(*this); }
   [[nodiscard]] std::string name() const override;
   [[nodiscard]] const WmtkCritic& critic() const noexcept { return critic_; }
 

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 
 #include "wmaze/protocol/commands.hpp"
@@ -37,33 +38,152 @@ void ArcosClient::connect(const std::string& path) {
   open_session();
 }
 
-void ArcosClient::open_session() {
-  identity_ = session_.handshake(options_.session);
-  have_raw_ = false;
-  // ARIA: OPEN carries an int; then CONFIG every 200 ms until the 0x20 arrives.
-  session_.send_int(protocol::command::kOpen, 1);
+LinkError ArcosClient::error(const std::string& what) const { return LinkError("pioneer " + path_ + ": " + what); }
+
+template <typename Send, typename Took>
+ArcosClient::Confirm ArcosClient::confirm(Send&& send, Took&& took, std::uint64_t& retries) {
+  for (int attempt = 0; attempt < options_.command_tries; ++attempt) {
+    if (attempt > 0) ++retries;
+    if (!send()) return Confirm::kLost;
+    for (int i = 0; i < options_.confirm_sips; ++i) {
+      if (took()) return Confirm::kTook;
+      if (!wait_sips(1)) return Confirm::kLost;
+    }
+    if (took()) return Confirm::kTook;
+  }
+  return Confirm::kNoEffect;
+}
+
+bool ArcosClient::request_config() {
+  // ARIA: CONFIG every 200 ms until the 0x20 arrives.
   config_.reset();
   const auto deadline = std::chrono::steady_clock::now() + options_.config_timeout;
-  while (!config_ && std::chrono::steady_clock::now() < deadline && !session_.lost()) {
+  for (int attempt = 0; !config_ && std::chrono::steady_clock::now() < deadline && !session_.lost(); ++attempt) {
+    if (attempt > 0) ++session_.stats().config_retries;
     session_.send_int(protocol::command::kConfig, 1);
     session_.run_until([this] { return config_.has_value(); }, std::chrono::milliseconds(200));
   }
-  if (config_ && config_->sip_cycle > 0) options_.sip_cycle_s = static_cast<double>(config_->sip_cycle) / 1000.0;
-  if (options_.trans_accel_mm_s2 > 0) {
-    session_.send_int(protocol::command::kSetA, options_.trans_accel_mm_s2);
-    session_.send_int(protocol::command::kSetA, -options_.trans_accel_mm_s2);
+  return config_.has_value();
+}
+
+bool ArcosClient::accelerations_set() const {
+  if (!config_) return false;
+  // The robot clamps a request to its top value (0 in the CONFIG: no top known, take the request).
+  auto want = [](int request, std::int64_t top) { return top > 0 ? std::min<std::int64_t>(request, top) : request; };
+  const bool trans = options_.trans_accel_mm_s2 <= 0 ||
+                     (config_->trans_accel == want(options_.trans_accel_mm_s2, config_->trans_acc_top) &&
+                      config_->trans_decel == want(options_.trans_accel_mm_s2, config_->trans_acc_top));
+  const bool rot = options_.rot_accel_deg_s2 <= 0 ||
+                   (config_->rot_accel == want(options_.rot_accel_deg_s2, config_->rot_acc_top) &&
+                    config_->rot_decel == want(options_.rot_accel_deg_s2, config_->rot_acc_top));
+  return trans && rot;
+}
+
+void ArcosClient::open_session() {
+  identity_ = session_.handshake(options_.session);
+  have_raw_ = false;
+  // ARIA: OPEN carries an int. The SIP stream is what shows it took: OPEN again while none arrives.
+  const std::uint64_t first = state_.sips;
+  for (int attempt = 0; state_.sips == first; ++attempt) {
+    if (session_.lost()) throw error("link lost after the handshake");
+    if (attempt >= options_.command_tries) throw error("no SIP after OPEN (" + std::to_string(attempt) + " tries)");
+    if (attempt > 0) ++session_.stats().open_retries;
+    session_.send_int(protocol::command::kOpen, 1);
+    session_.run_until([&] { return state_.sips > first || session_.lost(); }, options_.sip_timeout / 4);
   }
-  if (options_.rot_accel_deg_s2 > 0) {
-    session_.send_int(protocol::command::kSetRa, options_.rot_accel_deg_s2);
-    session_.send_int(protocol::command::kSetRa, -options_.rot_accel_deg_s2);
+  // The accelerations, then CONFIG: its reply gives the SIP cycle and shows the accelerations took.
+  for (int attempt = 0;; ++attempt) {
+    if (options_.trans_accel_mm_s2 > 0) {
+      session_.send_int(protocol::command::kSetA, options_.trans_accel_mm_s2);
+      session_.send_int(protocol::command::kSetA, -options_.trans_accel_mm_s2);
+    }
+    if (options_.rot_accel_deg_s2 > 0) {
+      session_.send_int(protocol::command::kSetRa, options_.rot_accel_deg_s2);
+      session_.send_int(protocol::command::kSetRa, -options_.rot_accel_deg_s2);
+    }
+    if (!request_config()) {
+      if (session_.lost()) throw error("link lost waiting for CONFIG");
+      throw error("no CONFIG reply to CONFIG in " + std::to_string(options_.config_timeout.count()) + " ms");
+    }
+    if (accelerations_set()) break;
+    if (attempt + 1 >= options_.command_tries)
+      throw error("the CONFIG shows other accelerations than the SETA/SETRA sent (" + std::to_string(attempt + 1) +
+                  " tries)");
+    ++session_.stats().config_retries;
   }
-  if (options_.enable_sonar) session_.send_int(protocol::command::kSonar, 1);
-  if (options_.enable_motors) session_.send_int(protocol::command::kEnable, 1);
+  if (config_->sip_cycle > 0) options_.sip_cycle_s = static_cast<double>(config_->sip_cycle) / 1000.0;
   last_command_sip_ = state_.sips;
-  const std::uint64_t before = state_.sips;
-  if (!session_.run_until([&] { return state_.sips > before || session_.lost(); }, options_.sip_timeout) ||
-      session_.lost())
-    throw LinkError("pioneer " + path_ + ": no SIP after OPEN");
+  if (options_.enable_sonar) {
+    // The SIP's sonar bits (ARCOS: bits 1-4, the arrays firing) or fresh readings show the ring is on.
+    const std::uint64_t readings = state_.sonar_readings;
+    const Confirm c = confirm([&] { return command_int(protocol::command::kSonar, 1); },
+                              [&] { return (state_.flags & 0x1E) != 0 || state_.sonar_readings > readings; },
+                              session_.stats().sonar_retries);
+    if (c == Confirm::kLost) throw error("link lost enabling the sonar");
+    if (c == Confirm::kNoEffect)
+      throw error("no sonar readings after " + std::to_string(options_.command_tries) + " SONAR 1 commands");
+  }
+  if (options_.enable_motors && !ensure_motors_enabled()) throw error("link lost enabling the motors");
+}
+
+bool ArcosClient::ensure_motors_enabled() {
+  if (!options_.enable_motors || state_.motors_enabled) return true;
+  const Confirm c = confirm([&] { return enable(true); }, [&] { return state_.motors_enabled; },
+                            session_.stats().enable_retries);
+  if (c == Confirm::kNoEffect)
+    throw error("the motors stay disabled (SIP flag) after " + std::to_string(options_.command_tries) +
+                " ENABLE commands");
+  return c == Confirm::kTook;
+}
+
+bool ArcosClient::halt(int max_sips) {
+  const auto at_rest = [this] {
+    return !state_.moving && std::abs(state_.left_mps) < 1e-3 && std::abs(state_.right_mps) < 1e-3;
+  };
+  // The stop is sent again while the robot still moves when it should have stopped (a lost VEL 0 leaves it driving).
+  const int every = sips_to_reach(0.0, 0.0);
+  const int tries = std::max(options_.command_tries, (max_sips + every - 1) / every);
+  for (int attempt = 0; attempt < tries; ++attempt) {
+    if (attempt > 0) ++session_.stats().stop_retries;
+    if (!vel(0.0) || !rvel(0.0)) return false;
+    const std::uint64_t until = state_.cycles + static_cast<std::uint64_t>(every);
+    while (state_.cycles < until) {
+      if (!wait_sips(1)) return false;
+      if (at_rest()) return true;
+    }
+  }
+  throw error("still moving after " + std::to_string(tries) + " stop commands (VEL 0, RVEL 0)");
+}
+
+bool ArcosClient::place(double x_m, double y_m, double heading_rad) {
+  const auto there = [&](const protocol::SimStat& s) {
+    const double dx = static_cast<double>(s.true_x) / 1000.0 - x_m;
+    const double dy = static_cast<double>(s.true_y) / 1000.0 - y_m;
+    const double dth = std::remainder(static_cast<double>(s.true_th) * kRadPerDeg - heading_rad, 2.0 * std::numbers::pi);
+    return std::hypot(dx, dy) <= options_.pose_tolerance_m && std::abs(dth) <= options_.heading_tolerance_rad;
+  };
+  std::optional<protocol::SimStat> last;
+  for (int attempt = 0; attempt < options_.command_tries; ++attempt) {
+    if (attempt > 0) ++session_.stats().pose_retries;
+    if (!sim_set_pose(x_m, y_m, heading_rad) || !wait_sips(options_.confirm_sips)) return false;
+    // SIMSTAT itself may be lost on the way: ask again before counting the pose as not reached.
+    std::optional<protocol::SimStat> s;
+    for (int ask = 0; ask < options_.command_tries && !s; ++ask) {
+      if (lost()) return false;
+      s = sim_stat(std::chrono::milliseconds(500));
+    }
+    if (!s) continue;
+    last = s;
+    if (there(*s)) return true;
+  }
+  if (!last)
+    throw error("no SIMSTAT reply to SIM_STAT: the start pose cannot be confirmed (not a simulator? use "
+                "--position-fix wall or none)");
+  char where[160];
+  std::snprintf(where, sizeof where, "SIMSTAT shows (%.3f, %.3f, %.0f deg) after %d SIM_SET_POSE to (%.3f, %.3f, %.0f deg)",
+                static_cast<double>(last->true_x) / 1000.0, static_cast<double>(last->true_y) / 1000.0,
+                static_cast<double>(last->true_th), options_.command_tries, x_m, y_m, heading_rad / kRadPerDeg);
+  throw error(where);
 }
 
 void ArcosClient::disconnect() {
@@ -75,7 +195,8 @@ void ArcosClient::disconnect() {
 }
 
 bool ArcosClient::reconnect() {
-  for (int i = 0; i < options_.reconnect_tries; ++i) {
+  const auto deadline = std::chrono::steady_clock::now() + options_.reconnect_window;
+  do {
     ++session_.stats().reconnects;
     try {
       session_.open(path_, options_.session.baud);
@@ -85,8 +206,9 @@ bool ArcosClient::reconnect() {
       // The device (or its link) is not back yet: wait a little on the wall clock and retry.
       session_.run_until([] { return false; }, std::chrono::milliseconds(200));
     } catch (const LinkError&) {
+      session_.run_until([] { return false; }, std::chrono::milliseconds(50));
     }
-  }
+  } while (std::chrono::steady_clock::now() < deadline);
   return false;
 }
 
@@ -98,7 +220,7 @@ void ArcosClient::on_frame(const protocol::FrameView& frame) {
       const protocol::DecodeStatus st = protocol::decode_sip(frame, sip);
       if (st == protocol::DecodeStatus::kOk || st == protocol::DecodeStatus::kExtraBytes ||
           st == protocol::DecodeStatus::kPartialField)
-        on_sip(sip);
+        on_sip(sip, frame.bytes().size());
       break;
     }
     case protocol::packet::kConfig: {
@@ -120,10 +242,19 @@ void ArcosClient::on_frame(const protocol::FrameView& frame) {
   }
 }
 
-void ArcosClient::on_sip(const protocol::StandardSip& sip) {
+void ArcosClient::on_sip(const protocol::StandardSip& sip, std::size_t frame_bytes) {
   last_sip_ = sip;
   ++state_.sips;
-  state_.robot_time_s = static_cast<double>(state_.sips) * options_.sip_cycle_s;
+  // Nearly all the Pioneer sends is SIPs: what was rejected since the last one was that many SIPs' worth of bytes.
+  const std::uint64_t rejected = session_.stats().rejected_bytes;
+  if (have_raw_ && rejected > rejected_at_sip_ && mean_sip_bytes_ > 0.0) {
+    state_.lost_sips += static_cast<std::uint64_t>(std::llround(static_cast<double>(rejected - rejected_at_sip_) / mean_sip_bytes_));
+  }
+  rejected_at_sip_ = rejected;
+  const double n = static_cast<double>(frame_bytes);
+  mean_sip_bytes_ = mean_sip_bytes_ > 0.0 ? 0.9 * mean_sip_bytes_ + 0.1 * n : n;
+  state_.cycles = state_.sips + state_.lost_sips;
+  state_.robot_time_s = static_cast<double>(state_.cycles) * options_.sip_cycle_s;
   const std::int64_t x = sip.x_pos & 0x7FFF;
   const std::int64_t y = sip.y_pos & 0x7FFF;
   const std::int64_t th = sip.th_pos;
@@ -208,9 +339,17 @@ void ArcosClient::keep_alive() {
   if (state_.sips >= last_command_sip_ + static_cast<std::uint64_t>(options_.keepalive_sips)) pulse();
 }
 
+int ArcosClient::sips_to_reach(double speed_mps, double turn_rate_rps) const {
+  const double accel_mps2 = config_ && config_->trans_accel > 0 ? static_cast<double>(config_->trans_accel) / 1000.0 : 0.3;
+  const double rot_accel_rps2 = config_ && config_->rot_accel > 0 ? static_cast<double>(config_->rot_accel) * kRadPerDeg : 1.0;
+  const double ramp_s = std::max(std::abs(speed_mps - 0.5 * (state_.left_mps + state_.right_mps)) / accel_mps2,
+                                 std::abs(turn_rate_rps - state_.rot_vel_rps) / rot_accel_rps2);
+  return std::max(options_.confirm_sips, static_cast<int>(std::ceil(ramp_s / options_.sip_cycle_s)) + 2);
+}
+
 bool ArcosClient::wait_sips(int count) {
-  const std::uint64_t target = state_.sips + static_cast<std::uint64_t>(std::max(count, 0));
-  while (state_.sips < target) {
+  const std::uint64_t target = state_.cycles + static_cast<std::uint64_t>(std::max(count, 0));
+  while (state_.cycles < target) {
     const std::uint64_t before = state_.sips;
     if (!session_.run_until([&] { return state_.sips > before || session_.lost(); }, options_.sip_timeout) ||
         session_.lost())

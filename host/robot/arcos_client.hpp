@@ -22,7 +22,11 @@ inline constexpr int kSonarDiscs = 16;
 // What the SIP stream says, in SI units. Robot time is counted in SIPs, never read from a wall clock.
 struct ArcosState {
   std::uint64_t sips = 0;       // SIPs received in this client's life (across reconnects)
-  double robot_time_s = 0.0;    // sips x SIP cycle
+  // SIPs lost on the way: the bytes the decoder rejected between two SIPs, in SIP lengths (a SIP carries no time,
+  // so a lost one would otherwise stretch every interval counted in SIPs).
+  std::uint64_t lost_sips = 0;
+  std::uint64_t cycles = 0;     // sips + lost_sips: robot time in SIP cycles
+  double robot_time_s = 0.0;    // cycles x SIP cycle
   // Odometry, unwrapped across the 15-bit position and 4096-unit angle wraps; starts at the first SIP.
   double x_m = 0.0;
   double y_m = 0.0;
@@ -56,7 +60,16 @@ struct ArcosOptions {
   // Acceleration limits to set after OPEN (0 = leave the robot's): mm/s^2 and deg/s^2.
   int trans_accel_mm_s2 = 0;
   int rot_accel_deg_s2 = 0;
-  int reconnect_tries = 5;
+  // After a lost link, keep trying to reconnect for this long on the wall clock (an outage has no robot time: no
+  // SIPs arrive during it; wmaze-sim's `hangup DEV MS` is wall time too).
+  std::chrono::milliseconds reconnect_window{10000};
+  // A command whose effect the SIPs report (ENABLE, SONAR, SIM_SET_POSE, the stop...) is sent at most this many
+  // times, each followed by confirm_sips SIPs to show the effect in.
+  int command_tries = 6;
+  int confirm_sips = 3;
+  // SIM_SET_POSE counts as done when SIMSTAT's true pose is this close to the one commanded.
+  double pose_tolerance_m = 0.02;
+  double heading_tolerance_rad = 0.05;
 };
 
 class ArcosClient {
@@ -68,8 +81,18 @@ class ArcosClient {
   // ENABLE 0, CLOSE 1, close the port (ARIA's disconnect).
   void disconnect();
   // Closes and connects again at the same path (after a hang-up); keeps the odometry continuous. False when
-  // every try failed.
+  // no try succeeded within the reconnect window.
   bool reconnect();
+
+  // Commanded state, verified in the SIPs; each returns false when the link is gone and throws LinkError when the
+  // robot answers but every try left the state unchanged.
+  // The motors-enabled bit set (ENABLE 1 again while it is clear).
+  bool ensure_motors_enabled();
+  // At rest: VEL 0 and RVEL 0 until the SIPs show no motion.
+  bool halt(int max_sips);
+  // MobileSim's SIM_SET_POSE until SIMSTAT reports the robot there (at rest); throws LinkError when the server
+  // sends no SIMSTAT (a real robot cannot be placed).
+  bool place(double x_m, double y_m, double heading_rad);
 
   // Motion (SI units in, ARCOS units on the wire). Each returns false when the link is gone.
   bool vel(double speed_mps);
@@ -87,12 +110,16 @@ class ArcosClient {
   // SIM_STAT 1 and its 0x62 reply; nullopt when the server sends none (a real robot).
   std::optional<protocol::SimStat> sim_stat(std::chrono::milliseconds timeout = std::chrono::milliseconds(1000));
 
-  // Runs the links until `count` more SIPs arrived (PULSE sent as needed); false on a lost link or timeout.
+  // Runs the links until `count` more SIP cycles passed (received or lost SIPs; PULSE sent as needed); false on a
+  // lost link or timeout.
   bool wait_sips(int count);
+  // SIP cycles a change of speeds takes at the CONFIG's accelerations, plus the SIPs a command needs to show.
+  [[nodiscard]] int sips_to_reach(double speed_mps, double turn_rate_rps) const;
   // Sends a PULSE when none and no command went out for keepalive_sips SIPs.
   void keep_alive();
 
   [[nodiscard]] const ArcosState& state() const { return state_; }
+  [[nodiscard]] const ArcosOptions& options() const { return options_; }
   [[nodiscard]] const DeviceIdentity& identity() const { return identity_; }
   [[nodiscard]] const std::optional<protocol::ConfigPacket>& config() const { return config_; }
   [[nodiscard]] const protocol::StandardSip& last_sip() const { return last_sip_; }
@@ -105,9 +132,19 @@ class ArcosClient {
 
  private:
   void on_frame(const protocol::FrameView& frame);
-  void on_sip(const protocol::StandardSip& sip);
+  void on_sip(const protocol::StandardSip& sip, std::size_t frame_bytes);
   void open_session();
   bool sent(bool ok);
+  // Sends with `send` until `took()`, at most command_tries times, waiting confirm_sips SIPs after each; every send
+  // after the first is counted in `retries`.
+  enum class Confirm { kTook, kLost, kNoEffect };
+  template <typename Send, typename Took>
+  Confirm confirm(Send&& send, Took&& took, std::uint64_t& retries);
+  // CONFIG until a 0x20 arrives (wall clock: the SIP cycle is not known yet); false when none came.
+  bool request_config();
+  // The accelerations the options ask for, as the robot clamps them; true when the CONFIG shows them.
+  [[nodiscard]] bool accelerations_set() const;
+  [[nodiscard]] LinkError error(const std::string& what) const;
 
   ArcosOptions options_;
   LinkSession session_;
@@ -121,6 +158,8 @@ class ArcosClient {
   bool have_raw_ = false;  // a previous SIP of this session to unwrap against
   std::int64_t raw_x_ = 0, raw_y_ = 0, raw_th_ = 0;
   std::uint64_t last_command_sip_ = 0;
+  std::uint64_t rejected_at_sip_ = 0;  // the session's rejected bytes at the last SIP
+  double mean_sip_bytes_ = 0.0;
   std::uint64_t other_packets_ = 0;
 };
 

@@ -16,14 +16,42 @@ void IrClient::connect(const std::string& path) {
   open_session();
 }
 
+bool IrClient::settings_took(const protocol::IrConfig& c) const {
+  return (options_.threshold < 0 || c.threshold == options_.threshold) &&
+         (options_.debounce_ms < 0 || c.debounce_ms == options_.debounce_ms) &&
+         (options_.period_ms < 0 || c.period_ms == options_.period_ms);
+}
+
 void IrClient::open_session() {
   identity_ = session_.handshake(options_.session);
   have_sequence_ = false;
-  session_.send_int(protocol::command::kOpen, 1);
-  if (options_.threshold >= 0) set_threshold(options_.threshold);
-  if (options_.debounce_ms >= 0) set_debounce_ms(options_.debounce_ms);
-  if (options_.period_ms >= 0) set_period_ms(options_.period_ms);
-  if (!request_config()) throw LinkError("ir " + path_ + ": no IRCONFIG reply to CONFIG");
+  // OPEN again while no IRSTATUS arrives (the stream shows the session is open; period 0 turns it off).
+  const std::uint64_t first = state_.statuses;
+  for (int attempt = 0; state_.statuses == first && options_.period_ms != 0; ++attempt) {
+    if (session_.lost()) throw LinkError("ir " + path_ + ": link lost after the handshake");
+    if (attempt >= options_.command_tries)
+      throw LinkError("ir " + path_ + ": no IRSTATUS after OPEN (" + std::to_string(attempt) + " tries)");
+    if (attempt > 0) ++session_.stats().open_retries;
+    session_.send_int(protocol::command::kOpen, 1);
+    session_.run_until([&] { return state_.statuses > first || session_.lost(); }, options_.status_timeout / 4);
+  }
+  // The settings, then CONFIG: the IRCONFIG shows whether they took (set again when not).
+  for (int attempt = 0;; ++attempt) {
+    if (options_.threshold >= 0) set_threshold(options_.threshold);
+    if (options_.debounce_ms >= 0) set_debounce_ms(options_.debounce_ms);
+    if (options_.period_ms >= 0) set_period_ms(options_.period_ms);
+    const std::optional<protocol::IrConfig> c = request_config();
+    if (!c) {
+      if (session_.lost()) throw LinkError("ir " + path_ + ": link lost waiting for IRCONFIG");
+      throw LinkError("ir " + path_ + ": no IRCONFIG reply to CONFIG after " + std::to_string(options_.command_tries) +
+                      " tries");
+    }
+    if (settings_took(*c)) break;
+    if (attempt + 1 >= options_.command_tries)
+      throw LinkError("ir " + path_ + ": the IRCONFIG shows other settings than IRTHRESH/IRDEBOUNCE/IRPERIOD sent (" +
+                      std::to_string(attempt + 1) + " tries)");
+    ++session_.stats().config_retries;
+  }
 }
 
 void IrClient::disconnect() {
@@ -32,7 +60,8 @@ void IrClient::disconnect() {
 }
 
 bool IrClient::reconnect() {
-  for (int i = 0; i < options_.reconnect_tries; ++i) {
+  const auto deadline = std::chrono::steady_clock::now() + options_.reconnect_window;
+  do {
     ++session_.stats().reconnects;
     try {
       session_.open(path_, options_.session.baud);
@@ -41,8 +70,9 @@ bool IrClient::reconnect() {
     } catch (const io::IoError&) {
       session_.run_until([] { return false; }, std::chrono::milliseconds(200));
     } catch (const LinkError&) {
+      session_.run_until([] { return false; }, std::chrono::milliseconds(50));
     }
-  }
+  } while (std::chrono::steady_clock::now() < deadline);
   return false;
 }
 
@@ -53,9 +83,10 @@ bool IrClient::pulse() { return session_.send_command(protocol::command::kPulse)
 
 std::optional<protocol::IrConfig> IrClient::request_config() {
   const std::uint64_t before = configs_;
-  for (int attempt = 0; attempt < 5 && configs_ == before && !session_.lost(); ++attempt) {
+  for (int attempt = 0; attempt < options_.command_tries && configs_ == before && !session_.lost(); ++attempt) {
+    if (attempt > 0) ++session_.stats().config_retries;
     session_.send_int(protocol::command::kConfig, 1);
-    session_.run_until([&] { return configs_ > before || session_.lost(); }, options_.reply_timeout / 5);
+    session_.run_until([&] { return configs_ > before || session_.lost(); }, options_.reply_timeout);
   }
   if (configs_ == before) return std::nullopt;
   return config_;

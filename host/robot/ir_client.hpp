@@ -18,9 +18,12 @@ struct IrOptions {
   int threshold = -1;    // raw units; < 0 leaves the board's
   int debounce_ms = -1;  // < 0 leaves the board's
   int period_ms = -1;    // < 0 leaves the board's (100 ms)
+  // Each CONFIG waits this long for its IRCONFIG; it is sent up to command_tries times (as SYNC0 is).
   std::chrono::milliseconds reply_timeout{1000};
+  int command_tries = 6;
   std::chrono::milliseconds status_timeout{4000};
-  int reconnect_tries = 5;
+  // After a lost link, keep trying to reconnect for this long on the wall clock.
+  std::chrono::milliseconds reconnect_window{10000};
 };
 
 struct IrState {
@@ -47,7 +50,7 @@ class IrClient {
   bool set_debounce_ms(int ms);
   bool set_period_ms(int ms);
   bool pulse();
-  // CONFIG and its 0x72 reply.
+  // CONFIG and its 0x72 reply, retried like the handshake's SYNC0.
   std::optional<protocol::IrConfig> request_config();
 
   // Starts a detection window (e.g. one action): forgets earlier events.
@@ -66,6 +69,8 @@ class IrClient {
  private:
   void on_frame(const protocol::FrameView& frame);
   void open_session();
+  // Whether the IRCONFIG shows the threshold, debounce and period asked for.
+  [[nodiscard]] bool settings_took(const protocol::IrConfig& c) const;
 
   IrOptions options_;
   LinkSession session_;

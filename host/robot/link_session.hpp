@@ -45,13 +45,21 @@ struct SessionOptions {
   bool radio_preamble = false;
 };
 
-// Counters a person reads to judge a link.
+// Counters a person reads to judge a link. The *_retries count commands sent again because the device's reports
+// did not show their effect (a lost or corrupted command), each a fault the link recovered from.
 struct LinkStats {
   std::uint64_t frames = 0;
   std::uint64_t rejected_bytes = 0;  // garbage, bad header/count/checksum
   std::uint64_t bad_checksums = 0;
   std::uint64_t handshake_attempts = 0;
   std::uint64_t reconnects = 0;
+  std::uint64_t open_retries = 0;    // OPEN again: no SIP (IRSTATUS) stream after it
+  std::uint64_t config_retries = 0;  // CONFIG again: no CONFIG (IRCONFIG) reply, or settings not in it
+  std::uint64_t enable_retries = 0;  // ENABLE again: the SIP's motors-enabled bit stayed clear
+  std::uint64_t sonar_retries = 0;   // SONAR again: no readings arrived
+  std::uint64_t pose_retries = 0;    // SIM_SET_POSE again: SIMSTAT's true pose not at the start
+  std::uint64_t stop_retries = 0;    // the stop again: the SIPs still showed motion
+  std::uint64_t motion_retries = 0;  // an action's VEL/RVEL again: the SIPs' speeds were not the commanded ones
 };
 
 class LinkSession {

@@ -2,6 +2,7 @@
 #include "robot/pioneer_robot.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <stdexcept>
 
@@ -28,27 +29,66 @@ void PioneerRobot::perceive(Eigen::VectorXf& out) {
   out = Eigen::Map<const Eigen::VectorXf>(v.data(), static_cast<Eigen::Index>(v.size()));
 }
 
-void PioneerRobot::recover() {
+void PioneerRobot::recover(bool pioneer_failed) {
   ++reconnects_;
-  if (arcos_->lost() && !arcos_->reconnect()) throw LinkError("pioneer: link lost and reconnecting failed");
-  if (ir_->lost() && !ir_->reconnect()) throw LinkError("ir: link lost and reconnecting failed");
+  // A silent link (no SIPs for the SIP timeout) is as dead as a hung-up one: open it again.
+  if ((pioneer_failed || arcos_->lost()) && !arcos_->reconnect())
+    throw LinkError("pioneer: link lost and reconnecting failed within the reconnect window");
+  if (ir_->lost() && !ir_->reconnect()) throw LinkError("ir: link lost and reconnecting failed within the reconnect window");
+  throw experiment::EpisodeFault("link lost and reconnected: the action under way was cut short");
 }
 
 void PioneerRobot::wait_sips(int n) {
-  for (int tries = 0; !arcos_->wait_sips(n); ++tries) {
-    if (tries >= 2) throw LinkError("pioneer: no SIPs (link silent)");
-    recover();
-  }
-  if (ir_->lost()) recover();
+  if (!arcos_->wait_sips(n)) recover(true);
+  if (ir_->lost()) recover(false);
 }
 
 void PioneerRobot::halt() {
-  arcos_->vel(0.0);
-  arcos_->rvel(0.0);
-  for (int i = 0; i < options_.stop_timeout_sips; ++i) {
-    wait_sips(1);
-    const ArcosState& s = arcos_->state();
-    if (!s.moving && std::abs(s.left_mps) < 1e-3 && std::abs(s.right_mps) < 1e-3) return;
+  if (!arcos_->halt(options_.stop_timeout_sips)) recover(true);
+}
+
+void PioneerRobot::ensure_enabled() {
+  if (!arcos_->ensure_motors_enabled()) recover(true);
+}
+
+void PioneerRobot::drive(double speed_mps, double turn_rate_rps) {
+  check_every_ = arcos_->sips_to_reach(speed_mps, turn_rate_rps);
+  next_check_ = arcos_->state().cycles + static_cast<std::uint64_t>(check_every_);
+  checks_left_ = 3;  // a robot that never follows is not retried for ever
+  commanded_ = {speed_mps, turn_rate_rps};
+  if (!arcos_->vel(speed_mps) || !arcos_->rvel(turn_rate_rps)) recover(true);
+}
+
+bool PioneerRobot::check_speeds() {
+  const ArcosState& st = arcos_->state();
+  if (checks_left_ <= 0 || st.cycles < next_check_) return false;
+  --checks_left_;
+  next_check_ = st.cycles + static_cast<std::uint64_t>(check_every_);
+  if (st.left_stalled || st.right_stalled) return false;  // against a wall the wheels do not follow the command
+  const double v = 0.5 * (st.left_mps + st.right_mps);
+  if (std::abs(v - commanded_.speed_mps) <= options_.speed_tolerance_mps &&
+      std::abs(st.rot_vel_rps - commanded_.turn_rate_rps) <= options_.turn_tolerance_rps)
+    return false;
+  ++arcos_->session().stats().motion_retries;
+  if (!arcos_->vel(commanded_.speed_mps) || !arcos_->rvel(commanded_.turn_rate_rps)) recover(true);
+  return true;
+}
+
+void PioneerRobot::check_goal() {
+  if (!options_.platform || options_.position_fix != PositionFix::kSimSetPose) return;
+  std::optional<protocol::SimStat> s;
+  for (int ask = 0; ask < arcos_->options().command_tries && !s; ++ask) {
+    if (arcos_->lost()) recover(true);
+    s = arcos_->sim_stat(std::chrono::milliseconds(500));
+  }
+  if (!s) throw LinkError("pioneer: no SIMSTAT reply: the platform detection cannot be confirmed");
+  const PioneerOptions::Platform& p = *options_.platform;
+  const double d = std::hypot(static_cast<double>(s->true_x) / 1000.0 - p.x_m, static_cast<double>(s->true_y) / 1000.0 - p.y_m);
+  if (d > p.radius_m + p.margin_m) {
+    char why[160];
+    std::snprintf(why, sizeof why, "the IR board reported the platform with the robot %.2f m from its centre (radius %.2f m)",
+                  d, p.radius_m);
+    throw experiment::EpisodeFault(why);
   }
 }
 
@@ -62,12 +102,13 @@ bool PioneerRobot::avoid() {
   if (!avoidance_needed(front(), options_.avoidance)) return false;
   ++avoidances_;
   const int sign = avoidance_turn_sign(front());
-  arcos_->vel(0.0);
-  arcos_->rvel(sign * options_.avoidance.turn_rate_rps);
+  ensure_enabled();
+  drive(0.0, sign * options_.avoidance.turn_rate_rps);
   const double sip_s = arcos_->sip_cycle_s();
-  const int max_sips = static_cast<int>(std::ceil(2.0 * std::numbers::pi / options_.avoidance.turn_rate_rps / sip_s));
-  for (int i = 0; i < max_sips; ++i) {
+  const auto max_sips = static_cast<std::uint64_t>(std::ceil(2.0 * std::numbers::pi / options_.avoidance.turn_rate_rps / sip_s));
+  for (std::uint64_t until = arcos_->state().cycles + max_sips; arcos_->state().cycles < until;) {
     wait_sips(1);
+    if (check_speeds()) until = arcos_->state().cycles + max_sips;  // the turn starts again from the resent command
     const FrontRanges r = front();
     if (wall_away_rad(r, options_.avoidance.max_range_m) >= options_.avoidance.away_rad) break;
   }
@@ -80,23 +121,31 @@ experiment::StepOutcome PioneerRobot::act(int action) {
     throw std::out_of_range("PioneerRobot::act: action " + std::to_string(action));
   ++steps_;
   const RobotAction& a = options_.actions[static_cast<std::size_t>(action)];
+  ensure_enabled();
   ir_->arm();
-  arcos_->vel(a.speed_mps);
-  arcos_->rvel(a.turn_rate_rps);
-  const int sips = std::max(1, static_cast<int>(std::lround(options_.step_s / arcos_->sip_cycle_s())));
+  drive(a.speed_mps, a.turn_rate_rps);
+  // The step is counted in SIP cycles (received or lost SIPs), i.e. robot time.
+  const auto step_sips = static_cast<std::uint64_t>(std::max(1L, std::lround(options_.step_s / arcos_->sip_cycle_s())));
+  const std::uint64_t start = arcos_->state().cycles;
+  std::uint64_t until = start + step_sips;
   experiment::StepOutcome out;
-  for (int i = 0; i < sips && !out.goal; ++i) {
+  while (arcos_->state().cycles < until && !out.goal) {
     wait_sips(1);
+    if (!arcos_->state().motors_enabled)
+      throw experiment::EpisodeFault("the motors were disabled during an action (SIP flag)");
     out.goal = ir_->platform();  // the board says so at once: stop on the platform
+    // A lost VEL/RVEL left other speeds: sent again, and the step runs its full time from there.
+    if (!out.goal && arcos_->state().cycles < start + step_sips && check_speeds()) until = arcos_->state().cycles + step_sips;
   }
   if (!options_.lab_timing || out.goal) halt();
   if (!out.goal) {
     // The level of a fresh IRSTATUS, in case the IRPLATFORM edge was lost.
-    if (!ir_->wait_statuses(1)) recover();
+    if (!ir_->wait_statuses(1)) recover(false);
     out.goal = ir_->platform();
   }
   if (out.goal) {
     halt();
+    check_goal();
     return out;
   }
   out.obstacle = avoid();
@@ -107,7 +156,8 @@ void PioneerRobot::start_episode(const experiment::Pose& start) {
   halt();
   switch (options_.position_fix) {
     case PositionFix::kSimSetPose:
-      arcos_->sim_set_pose(start.x_m, start.y_m, start.heading_rad);
+      // SIMSTAT confirms the placement (a lost SIM_SET_POSE would start the episode where the last one ended).
+      if (!arcos_->place(start.x_m, start.y_m, start.heading_rad)) recover(true);
       // Let the sonar ring see the new surroundings before the first decision (two sweeps of the front).
       wait_sips(8);
       estimate_.reset(start, arcos_->state());
@@ -122,6 +172,8 @@ void PioneerRobot::start_episode(const experiment::Pose& start) {
       break;
     }
   }
+  // A fresh IRSTATUS level (not the one from where the last episode ended) before the detection window opens.
+  if (!ir_->wait_statuses(2)) recover(false);
   ir_->arm();
 }
 

@@ -38,6 +38,16 @@ struct PioneerOptions {
   WallFixOptions wall_fix{};
   std::optional<experiment::Pose> initial_pose;
   int stop_timeout_sips = 30;  // how long to wait for the robot to come to rest
+  // An action counts as under way when the SIPs' speeds are this close to the commanded ones (VEL/RVEL are sent
+  // again when not, as a lost command leaves the previous speeds).
+  double speed_tolerance_mps = 0.1;
+  double turn_tolerance_rps = 0.1;
+  // kSimSetPose: where the platform is, so that a detection is checked against SIMSTAT's true pose (the robot's
+  // centre within radius + margin of the platform's); nullopt: no check.
+  struct Platform {
+    double x_m = 0.0, y_m = 0.0, radius_m = 0.0, margin_m = 0.0;
+  };
+  std::optional<Platform> platform;
 };
 
 class PioneerRobot final : public experiment::Robot {
@@ -63,11 +73,22 @@ class PioneerRobot final : public experiment::Robot {
   [[nodiscard]] const std::optional<WallFixResult>& last_fix() const { return last_fix_; }
 
  private:
-  // Waits n SIPs; on a lost link reconnects both devices (throws LinkError when that fails).
+  // Waits n SIPs; on a lost or silent link reconnects (see recover).
   void wait_sips(int n);
-  void recover();
+  // Reconnects the device that failed (LinkError when that fails within the reconnect window), then throws
+  // EpisodeFault: the action under way was cut short, so the episode is not a result.
+  [[noreturn]] void recover(bool pioneer_failed);
   void halt();
   bool avoid();
+  // Sends the speeds and remembers them, for check_speeds.
+  void drive(double speed_mps, double turn_rate_rps);
+  // Once the speeds can have been reached after drive() (up to three times): when the SIPs' speeds are not the
+  // commanded ones (and no wheel is stalled), sends them again; true when it did.
+  bool check_speeds();
+  // The motors-enabled bit before motion (ENABLE again while clear).
+  void ensure_enabled();
+  // kSimSetPose with a platform: a detection away from the platform is an EpisodeFault.
+  void check_goal();
   [[nodiscard]] FrontRanges front() const;
 
   ArcosClient* arcos_;
@@ -83,6 +104,10 @@ class PioneerRobot final : public experiment::Robot {
   std::uint64_t steps_ = 0;
   std::uint64_t avoidances_ = 0;
   std::uint64_t reconnects_ = 0;
+  RobotAction commanded_{};
+  int check_every_ = 3;  // SIP cycles between checks of the speeds after drive()
+  std::uint64_t next_check_ = 0;
+  int checks_left_ = 0;
 };
 
 }  // namespace wmaze::robot

@@ -40,6 +40,7 @@ class ScriptedLearner final : public learn::Learner {
   [[nodiscard]] std::unique_ptr<learn::Learner> clone_with_stream(learn::RandomStream) const override {
     return std::make_unique<ScriptedLearner>(*this);
   }
+  [[nodiscard]] std::unique_ptr<learn::Learner> clone() const override { return std::make_unique<ScriptedLearner>(*this); }
   [[nodiscard]] std::string name() const override { return "scripted"; }
 
   std::vector<Call> calls;

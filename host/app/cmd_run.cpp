@@ -42,23 +42,40 @@ int run_devices(const RunArgs& a, const std::string& label) {
   }
   const Prepared p = prepare(a.run, scenario);
   ProgressBar bar("  " + label);
+  const auto extra = [&](const DeviceRunResult& r) {
+    nlohmann::json e = run_extra(a.run, p);
+    e["devices"] = {{"pioneer", a.devices.pioneer}, {"ir", a.devices.ir}, {"camera", a.devices.camera},
+                    {"perception", r.perception}, {"robot_s", r.robot_s}, {"wall_s", r.wall_s},
+                    {"lab_timing", a.devices.lab_timing}, {"reconnect_window_s", a.devices.reconnect_window_s},
+                    {"episode_redos", a.devices.episode_redos}};
+    return e;
+  };
   DeviceRunResult r;
+  DeviceRunResult finished;  // what a run that gave up had done
+  // A device or link that failed once the run was under way: the finished episodes go to the folder, marked partial.
+  const auto failed = [&](const std::exception& e) {
+    bar.finish();
+    std::cerr << "wmaze " << label << ": " << e.what() << '\n';
+    if (finished.fault.empty()) return 1;
+    experiment::write_run_folder(folder, finished.run.config, finished.run.result, extra(finished), device_summary(finished));
+    std::cerr << "wmaze " << label << ": the run is not valid; " << finished.run.result.episodes.size()
+              << " finished episodes in " << folder.string() << " (summary.json: status partial)\n";
+    return 1;
+  };
   try {
     r = run_on_devices(a.run, p, a.devices, [&bar](const experiment::Progress& pr) {
       bar.update(pr.episodes_done, pr.episodes_total);
-    });
+    }, &finished);
   } catch (const robot::LinkError& e) {
-    bar.finish();
-    std::cerr << "wmaze " << label << ": " << e.what() << '\n';
-    return 1;
+    return failed(e);
   } catch (const io::IoError& e) {
-    bar.finish();
-    std::cerr << "wmaze " << label << ": " << e.what() << '\n';
-    return 1;
+    return failed(e);
   } catch (const io::CameraError& e) {
-    bar.finish();
-    std::cerr << "wmaze " << label << ": " << e.what() << '\n';
-    return 1;
+    return failed(e);
+  } catch (const experiment::EpisodeFault& e) {
+    return failed(e);
+  } catch (const robot::PositionFixError& e) {
+    return failed(e);
   } catch (const VisionInputError& e) {
     bar.finish();
     std::cerr << "wmaze " << label << ": " << e.what() << '\n';
@@ -67,16 +84,9 @@ int run_devices(const RunArgs& a, const std::string& label) {
     bar.finish();
     std::cerr << "wmaze " << label << ": " << e.what() << '\n';
     return 2;
-  } catch (const robot::PositionFixError& e) {
-    bar.finish();
-    std::cerr << "wmaze " << label << ": " << e.what() << '\n';
-    return 1;
   }
   bar.finish();
-  nlohmann::json extra = run_extra(a.run, p);
-  extra["devices"] = {{"pioneer", a.devices.pioneer}, {"ir", a.devices.ir}, {"camera", a.devices.camera}, {"perception", r.perception},
-                      {"robot_s", r.robot_s},         {"wall_s", r.wall_s}, {"lab_timing", a.devices.lab_timing}};
-  experiment::write_run_folder(folder, r.run.config, r.run.result, extra);
+  experiment::write_run_folder(folder, r.run.config, r.run.result, extra(r), device_summary(r));
   print_device_run(a.run, p, r, a.json, folder.string(), std::cout);
   return 0;
 }

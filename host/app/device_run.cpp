@@ -14,6 +14,7 @@
 #include "io/usb_devices.hpp"
 #include "report.hpp"
 #include "robot/pioneer_robot.hpp"
+#include "sim/world/kinematics.hpp"
 #include "vision/calibration.hpp"
 #include "vision/vision_config.hpp"
 
@@ -54,6 +55,29 @@ void add_device_options(CLI::App& cmd, DeviceOptions& d, bool with_paths) {
                  "Between episodes: sim (SIM_SET_POSE), wall (§3.3: 135 deg, wall, corner, sonar fix, drive to the "
                  "start; the robot starts at the scenario's first start) or none (placed by hand)")
       ->check(CLI::IsMember({"sim", "wall", "none"}));
+  cmd.add_option("--reconnect-window", d.reconnect_window_s,
+                 "After a lost link, keep reconnecting for this many seconds (wall clock: an outage has no robot "
+                 "time); the episode it interrupted is run again")
+      ->default_val(10.0)->check(CLI::Range(0.0, 3600.0));
+  cmd.add_option("--episode-redos", d.episode_redos,
+                 "How often a faulty episode (link outage, start not reached, platform found below the geometric "
+                 "floor) is run again before the run gives up")
+      ->default_val(3)->check(CLI::Range(0, 100));
+}
+
+experiment::EpisodeCheck floor_check(const world::Scenario& s) {
+  const double step = world::longest_move_m(s);
+  const world::Vec2 centre = s.platform.centre;
+  const double radius = s.platform.radius_m;
+  return [step, centre, radius](const experiment::EpisodeRecord& r) -> std::string {
+    if (!r.found || step <= 0.0) return {};
+    const int floor = world::floor_moves({r.start.x_m, r.start.y_m}, centre, radius, step);
+    if (r.moves >= floor) return {};
+    char why[160];
+    std::snprintf(why, sizeof why, "found the platform in %d moves, below the geometric floor of %d from (%.2f, %.2f)",
+                  r.moves, floor, r.start.x_m, r.start.y_m);
+    return why;
+  };
 }
 
 namespace {
@@ -135,7 +159,7 @@ class RobotRef final : public experiment::Robot {
 }  // namespace
 
 DeviceRunResult run_on_devices(const RunOptions& o, const Prepared& p, const DeviceOptions& d,
-                               const experiment::ProgressFn& progress) {
+                               const experiment::ProgressFn& progress, DeviceRunResult* finished) {
   const world::Scenario& s = p.scenario.scenario;
   // Real (or replayed) cameras through the pipeline; checked before any device is opened.
   std::unique_ptr<PipelinePerception> pipeline;
@@ -147,8 +171,11 @@ DeviceRunResult run_on_devices(const RunOptions& o, const Prepared& p, const Dev
   ao.session.radio_preamble = d.radio_preamble;
   ao.trans_accel_mm_s2 = d.trans_accel_mm_s2;
   ao.rot_accel_deg_s2 = d.rot_accel_deg_s2;
+  const auto window = std::chrono::milliseconds(std::llround(d.reconnect_window_s * 1000.0));
+  ao.reconnect_window = window;
   robot::IrOptions iro;
   iro.session.baud = d.baud;
+  iro.reconnect_window = window;
   robot::ArcosClient arcos(io, ao);
   robot::IrClient ir(io, iro);
   io::SimCamera camera(io);
@@ -174,6 +201,9 @@ DeviceRunResult run_on_devices(const RunOptions& o, const Prepared& p, const Dev
   po.arena = {s.min_corner().x, s.min_corner().y, s.max_corner().x, s.max_corner().y};
   if (!s.starts.empty()) po.initial_pose = experiment::Pose{s.starts.front().x_m, s.starts.front().y_m, s.starts.front().heading_rad};
   else po.initial_pose = experiment::Pose{s.centre().x, s.centre().y, 0.0};
+  // The IR sensors sit under the body: a detection puts the centre within the platform's radius plus the body's.
+  po.platform = robot::PioneerOptions::Platform{s.platform.centre.x, s.platform.centre.y, s.platform.radius_m,
+                                                s.robot_radius_m};
   robot::PioneerRobot pioneer(arcos, ir, perceive, s.perception_size(), po);
 
   DeviceRunResult r;
@@ -181,29 +211,52 @@ DeviceRunResult run_on_devices(const RunOptions& o, const Prepared& p, const Dev
   r.ir_identity = ir.identity().name + " (" + ir.identity().robot_class + " " + ir.identity().subclass + ")";
   r.run.config = make_config(o, p);
   r.run.config.threads = 1;
+  r.run.config.episode_redos = d.episode_redos;
   const double robot0 = arcos.state().robot_time_s;
   const auto wall0 = std::chrono::steady_clock::now();
   const experiment::RobotFactory factory = [&pioneer](int) -> std::unique_ptr<experiment::Robot> {
     return std::make_unique<RobotRef>(pioneer);
   };
-  r.run.result = experiment::run_experiment(r.run.config, factory, p.state_function(), progress);
-  r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-  r.robot_s = arcos.state().robot_time_s - robot0;
-  r.run.untrained = experiment::summarise(r.run.result, experiment::Phase::untrained);
-  r.run.training = experiment::summarise(r.run.result, experiment::Phase::training);
-  r.run.evaluation = experiment::summarise(r.run.result, experiment::Phase::evaluation);
-  r.steps = pioneer.steps();
-  r.avoidances = pioneer.avoidances();
-  r.reconnects = pioneer.reconnects();
-  r.pioneer = arcos.stats();
-  r.ir = ir.stats();
-  r.ir_recovered = ir.state().recovered;
-  r.perception = !pipeline                         ? std::string("blob-finder vector")
-                 : io::is_sim_camera_spec(d.camera) ? "rendered images -> panel pipeline (" + pipeline->config().source + ")"
-                                                    : "camera images -> panel pipeline (" + pipeline->config().source + ")";
-  r.camera_frames = pipeline ? pipeline->perceptions() : camera.frames();
-  r.fixes = pioneer.fixes();
-  r.fix_robot_s = pioneer.fix_robot_s();
+  // Summaries and counters, also for a run that gave up (of what it finished).
+  const auto fill = [&](DeviceRunResult& out) {
+    out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    out.robot_s = arcos.state().robot_time_s - robot0;
+    out.run.untrained = experiment::summarise(out.run.result, experiment::Phase::untrained);
+    out.run.training = experiment::summarise(out.run.result, experiment::Phase::training);
+    out.run.evaluation = experiment::summarise(out.run.result, experiment::Phase::evaluation);
+    out.steps = pioneer.steps();
+    out.avoidances = pioneer.avoidances();
+    out.reconnects = pioneer.reconnects();
+    out.pioneer = arcos.stats();
+    out.ir = ir.stats();
+    out.ir_recovered = ir.state().recovered;
+    out.perception = !pipeline                         ? std::string("blob-finder vector")
+                     : io::is_sim_camera_spec(d.camera) ? "rendered images -> panel pipeline (" + pipeline->config().source + ")"
+                                                        : "camera images -> panel pipeline (" + pipeline->config().source + ")";
+    out.camera_frames = pipeline ? pipeline->perceptions() : camera.frames();
+    out.fixes = pioneer.fixes();
+    out.fix_robot_s = pioneer.fix_robot_s();
+  };
+  try {
+    r.run.result = experiment::run_experiment(r.run.config, factory, p.state_function(), progress, floor_check(s),
+                                              finished != nullptr ? &finished->run.result : nullptr);
+  } catch (const std::exception& e) {
+    if (finished != nullptr) {
+      finished->run.config = r.run.config;
+      finished->pioneer_identity = r.pioneer_identity;
+      finished->ir_identity = r.ir_identity;
+      finished->fault = e.what();
+      fill(*finished);
+    }
+    if (!arcos.lost()) {
+      arcos.vel(0.0);
+      arcos.rvel(0.0);
+    }
+    arcos.disconnect();
+    ir.disconnect();
+    throw;
+  }
+  fill(r);
   arcos.vel(0.0);
   arcos.rvel(0.0);
   arcos.disconnect();
@@ -211,15 +264,50 @@ DeviceRunResult run_on_devices(const RunOptions& o, const Prepared& p, const Dev
   return r;
 }
 
+namespace {
+
+nlohmann::json link_json(const robot::LinkStats& l) {
+  return nlohmann::json{{"frames", l.frames},
+                        {"rejected_bytes", l.rejected_bytes},
+                        {"bad_checksums", l.bad_checksums},
+                        {"handshake_attempts", l.handshake_attempts},
+                        {"reconnects", l.reconnects},
+                        {"retries",
+                         {{"open", l.open_retries},
+                          {"config", l.config_retries},
+                          {"enable", l.enable_retries},
+                          {"sonar", l.sonar_retries},
+                          {"pose", l.pose_retries},
+                          {"stop", l.stop_retries},
+                          {"motion", l.motion_retries}}},
+                        {"flushes", l.flushes}};
+}
+
+std::uint64_t retries(const robot::LinkStats& l) {
+  return l.open_retries + l.config_retries + l.enable_retries + l.sonar_retries + l.pose_retries + l.stop_retries +
+         l.motion_retries;
+}
+
+}  // namespace
+
+nlohmann::json device_summary(const DeviceRunResult& r) {
+  nlohmann::json redos = nlohmann::json::array();
+  for (const experiment::EpisodeRedo& e : r.run.result.redos) {
+    redos.push_back({{"trial", e.trial}, {"phase", experiment::to_string(e.phase)}, {"episode", e.episode}, {"reason", e.reason}});
+  }
+  nlohmann::json j = {{"status", r.fault.empty() ? "complete" : "partial"},
+                      {"valid", r.fault.empty()},
+                      {"links", {{"pioneer", link_json(r.pioneer)}, {"ir", link_json(r.ir)}, {"reconnects", r.reconnects},
+                                 {"ir_recovered", r.ir_recovered}}},
+                      {"episodes_redone", r.run.result.redos.size()},
+                      {"redos", redos}};
+  if (!r.fault.empty()) j["fault"] = r.fault;
+  return j;
+}
+
 void print_device_run(const RunOptions& o, const Prepared& p, const DeviceRunResult& r, bool json,
                       const std::string& folder, std::ostream& out) {
   const double rtf = r.wall_s > 0 ? r.robot_s / r.wall_s : 0.0;
-  auto link_json = [](const robot::LinkStats& l) {
-    return nlohmann::json{{"frames", l.frames},
-                          {"rejected_bytes", l.rejected_bytes},
-                          {"bad_checksums", l.bad_checksums},
-                          {"reconnects", l.reconnects}};
-  };
   if (json) {
     nlohmann::json j = {{"scenario", p.scenario.scenario.name},
                         {"seed", o.seed},
@@ -233,6 +321,7 @@ void print_device_run(const RunOptions& o, const Prepared& p, const DeviceRunRes
                         {"pioneer", link_json(r.pioneer)},
                         {"ir", link_json(r.ir)},
                         {"ir_recovered", r.ir_recovered},
+                        {"episodes_redone", r.run.result.redos.size()},
                         {"perception", r.perception},
                         {"camera_frames", r.camera_frames},
                         {"position_fixes", r.fixes},
@@ -259,6 +348,14 @@ void print_device_run(const RunOptions& o, const Prepared& p, const DeviceRunRes
                 static_cast<unsigned long long>(r.ir.rejected_bytes), static_cast<unsigned long long>(r.reconnects),
                 static_cast<unsigned long long>(r.ir_recovered));
   out << line;
+  std::snprintf(line, sizeof line, "  commands sent again until the robot showed them: pioneer %llu, ir %llu; episodes redone: %zu\n",
+                static_cast<unsigned long long>(retries(r.pioneer)), static_cast<unsigned long long>(retries(r.ir)),
+                r.run.result.redos.size());
+  out << line;
+  for (const experiment::EpisodeRedo& e : r.run.result.redos) {
+    out << "    redone: " << experiment::to_string(e.phase) << " episode " << e.episode << " of trial " << e.trial << ": "
+        << e.reason << '\n';
+  }
   out << "  camera: " << r.perception << ", " << r.camera_frames << " perceptions\n";
   if (r.fixes > 0) {
     std::snprintf(line, sizeof line, "  position fixes (wall): %llu, %.1f s robot time each on average\n",

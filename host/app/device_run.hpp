@@ -27,6 +27,8 @@ struct DeviceOptions {
   int trans_accel_mm_s2 = 2000;  // so a 1 s action is close to the simulator's constant-speed arc
   int rot_accel_deg_s2 = 300;
   std::string position_fix = "sim";  // sim (SIM_SET_POSE) | none | wall (§3.3 on sonar and odometry)
+  double reconnect_window_s = 10.0;  // how long to keep reconnecting after a lost link (wall clock)
+  int episode_redos = 3;             // how often a faulty episode is run again before the run gives up
 };
 void add_device_options(CLI::App& cmd, DeviceOptions& d, bool with_paths);
 
@@ -42,12 +44,22 @@ struct DeviceRunResult {
   std::uint64_t fixes = 0;         // --position-fix wall: fixes run, and their robot time (with the drive to the start)
   double fix_robot_s = 0.0;
   std::string pioneer_identity, ir_identity;
+  std::string fault;  // when the run gave up: why (the result then holds the episodes finished before)
 };
 
 // Connects both clients and the camera, runs the experiment (one robot, so trials run one after another),
-// disconnects. Throws robot::LinkError / io::IoError / UsageError.
+// disconnects. Every episode is checked (found in fewer moves than the geometric floor from its start: a fault);
+// a faulty one is run again up to d.episode_redos times. Throws robot::LinkError / io::IoError / UsageError /
+// experiment::EpisodeFault; when the run had started, *finished (if given) gets what it finished and the counters.
 [[nodiscard]] DeviceRunResult run_on_devices(const RunOptions& o, const Prepared& p, const DeviceOptions& d,
-                                             const experiment::ProgressFn& progress = {});
+                                             const experiment::ProgressFn& progress = {},
+                                             DeviceRunResult* finished = nullptr);
+
+// The episode check of a scenario: "found in M moves, below the floor of F from (x, y)" or empty.
+[[nodiscard]] experiment::EpisodeCheck floor_check(const world::Scenario& s);
+
+// summary.json's part of a device run: status (complete / partial), the fault, link counters, redone episodes.
+[[nodiscard]] nlohmann::json device_summary(const DeviceRunResult& r);
 
 // Prints the summary (as `wmaze train` does, plus robot time, real-time factor and link counters) or JSON.
 void print_device_run(const RunOptions& o, const Prepared& p, const DeviceRunResult& r, bool json,

@@ -43,7 +43,10 @@ LinkError ArcosClient::error(const std::string& what) const { return LinkError("
 template <typename Send, typename Took>
 ArcosClient::Confirm ArcosClient::confirm(Send&& send, Took&& took, std::uint64_t& retries) {
   for (int attempt = 0; attempt < options_.command_tries; ++attempt) {
-    if (attempt > 0) ++retries;
+    if (attempt > 0) {
+      ++retries;
+      session_.flush_device();
+    }
     if (!send()) return Confirm::kLost;
     for (int i = 0; i < options_.confirm_sips; ++i) {
       if (took()) return Confirm::kTook;
@@ -59,7 +62,10 @@ bool ArcosClient::request_config() {
   config_.reset();
   const auto deadline = std::chrono::steady_clock::now() + options_.config_timeout;
   for (int attempt = 0; !config_ && std::chrono::steady_clock::now() < deadline && !session_.lost(); ++attempt) {
-    if (attempt > 0) ++session_.stats().config_retries;
+    if (attempt > 0) {
+      ++session_.stats().config_retries;
+      session_.flush_device();
+    }
     session_.send_int(protocol::command::kConfig, 1);
     session_.run_until([this] { return config_.has_value(); }, std::chrono::milliseconds(200));
   }
@@ -87,7 +93,10 @@ void ArcosClient::open_session() {
   for (int attempt = 0; state_.sips == first; ++attempt) {
     if (session_.lost()) throw error("link lost after the handshake");
     if (attempt >= options_.command_tries) throw error("no SIP after OPEN (" + std::to_string(attempt) + " tries)");
-    if (attempt > 0) ++session_.stats().open_retries;
+    if (attempt > 0) {
+      ++session_.stats().open_retries;
+      session_.flush_device();
+    }
     session_.send_int(protocol::command::kOpen, 1);
     session_.run_until([&] { return state_.sips > first || session_.lost(); }, options_.sip_timeout / 4);
   }
@@ -144,7 +153,10 @@ bool ArcosClient::halt(int max_sips) {
   const int every = sips_to_reach(0.0, 0.0);
   const int tries = std::max(options_.command_tries, (max_sips + every - 1) / every);
   for (int attempt = 0; attempt < tries; ++attempt) {
-    if (attempt > 0) ++session_.stats().stop_retries;
+    if (attempt > 0) {
+      ++session_.stats().stop_retries;
+      session_.flush_device();
+    }
     if (!vel(0.0) || !rvel(0.0)) return false;
     const std::uint64_t until = state_.cycles + static_cast<std::uint64_t>(every);
     while (state_.cycles < until) {
@@ -152,7 +164,10 @@ bool ArcosClient::halt(int max_sips) {
       if (at_rest()) return true;
     }
   }
-  throw error("still moving after " + std::to_string(tries) + " stop commands (VEL 0, RVEL 0)");
+  char why[160];
+  std::snprintf(why, sizeof why, "still moving (wheels %.3f, %.3f m/s, SIP type %s) after %d stop commands (VEL 0, RVEL 0)",
+                state_.left_mps, state_.right_mps, state_.moving ? "moving" : "stopped", tries);
+  throw error(why);
 }
 
 bool ArcosClient::place(double x_m, double y_m, double heading_rad) {
@@ -164,13 +179,17 @@ bool ArcosClient::place(double x_m, double y_m, double heading_rad) {
   };
   std::optional<protocol::SimStat> last;
   for (int attempt = 0; attempt < options_.command_tries; ++attempt) {
-    if (attempt > 0) ++session_.stats().pose_retries;
+    if (attempt > 0) {
+      ++session_.stats().pose_retries;
+      session_.flush_device();
+    }
     if (!sim_set_pose(x_m, y_m, heading_rad) || !wait_sips(options_.confirm_sips)) return false;
     // SIMSTAT itself may be lost on the way: ask again before counting the pose as not reached.
     std::optional<protocol::SimStat> s;
     for (int ask = 0; ask < options_.command_tries && !s; ++ask) {
       if (lost()) return false;
-      s = sim_stat(std::chrono::milliseconds(500));
+      if (ask > 0) session_.flush_device();
+      s = sim_stat_within(options_.confirm_sips);
     }
     if (!s) continue;
     last = s;
@@ -332,6 +351,20 @@ std::optional<protocol::SimStat> ArcosClient::sim_stat(std::chrono::milliseconds
   if (!command_int(protocol::command::kSimStat, 1)) return std::nullopt;
   if (!session_.run_until([&] { return sim_stats_ > before || session_.lost(); }, timeout) || sim_stats_ == before)
     return std::nullopt;
+  return sim_stat_;
+}
+
+std::optional<protocol::SimStat> ArcosClient::sim_stat_within(int sips) {
+  const std::uint64_t before = sim_stats_;
+  const std::uint64_t until = state_.cycles + static_cast<std::uint64_t>(std::max(sips, 1));
+  if (!command_int(protocol::command::kSimStat, 1)) return std::nullopt;
+  while (sim_stats_ == before && state_.cycles < until) {
+    const std::uint64_t n = state_.sips;
+    if (!session_.run_until([&] { return sim_stats_ > before || state_.sips > n || session_.lost(); }, options_.sip_timeout) ||
+        session_.lost())
+      return std::nullopt;
+  }
+  if (sim_stats_ == before) return std::nullopt;
   return sim_stat_;
 }
 

@@ -49,8 +49,9 @@ struct ArcosState {
 struct ArcosOptions {
   SessionOptions session{};
   double sip_cycle_s = 0.1;  // replaced by the CONFIG packet's SIPcycle when one arrives
-  // Re-send CONFIG every 200 ms until a 0x20 arrives, for at most this long (ARIA: 1000 ms).
-  std::chrono::milliseconds config_timeout{1000};
+  // Re-send CONFIG every 200 ms until a 0x20 arrives, for at most this long (ARIA: 1000 ms; longer here, as a
+  // CONFIG reply is ~150 bytes and a noisy line loses most of them).
+  std::chrono::milliseconds config_timeout{10000};
   // A PULSE goes out when no command was sent for this many SIPs (ARIA: at least every 500 ms).
   int keepalive_sips = 5;
   // The link counts as lost when no SIP arrives for this long on the wall clock (ARIA: 8000 ms).
@@ -109,6 +110,8 @@ class ArcosClient {
   bool sim_reset();
   // SIM_STAT 1 and its 0x62 reply; nullopt when the server sends none (a real robot).
   std::optional<protocol::SimStat> sim_stat(std::chrono::milliseconds timeout = std::chrono::milliseconds(1000));
+  // The same, waiting at most `sips` SIP cycles of robot time (a lost reply costs robot time, not wall time).
+  std::optional<protocol::SimStat> sim_stat_within(int sips);
 
   // Runs the links until `count` more SIP cycles passed (received or lost SIPs; PULSE sent as needed); false on a
   // lost link or timeout.

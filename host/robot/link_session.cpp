@@ -54,6 +54,12 @@ bool LinkSession::send(std::span<const std::uint8_t> frame) {
   return true;
 }
 
+bool LinkSession::flush_device() {
+  ++stats_.flushes;
+  const std::array<std::uint8_t, protocol::kMaxFrameBytes> zeros{};
+  return send(zeros);
+}
+
 bool LinkSession::send_command(std::uint8_t number) {
   std::array<std::uint8_t, protocol::kMaxFrameBytes> buf{};
   return send(std::span(buf.data(), protocol::encode_command(number, buf)));

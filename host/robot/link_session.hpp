@@ -60,6 +60,7 @@ struct LinkStats {
   std::uint64_t pose_retries = 0;    // SIM_SET_POSE again: SIMSTAT's true pose not at the start
   std::uint64_t stop_retries = 0;    // the stop again: the SIPs still showed motion
   std::uint64_t motion_retries = 0;  // an action's VEL/RVEL again: the SIPs' speeds were not the commanded ones
+  std::uint64_t flushes = 0;         // fillers sent before a retry (see LinkSession::flush_device)
 };
 
 class LinkSession {
@@ -78,6 +79,10 @@ class LinkSession {
   bool send(std::span<const std::uint8_t> frame);
   bool send_command(std::uint8_t number);
   bool send_int(std::uint8_t number, std::int32_t value);
+  // Writes a frame's worth of zero bytes. A corrupted count byte leaves the device's decoder collecting up to a
+  // whole frame, swallowing the commands sent meanwhile; the filler completes that frame (the decoder then
+  // rescans what it swallowed) so a command sent again lands. Sent before every retry.
+  bool flush_device();
 
   // Runs all links' handlers until pred() or the wall timeout.
   template <typename Pred>

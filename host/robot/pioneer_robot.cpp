@@ -29,26 +29,27 @@ void PioneerRobot::perceive(Eigen::VectorXf& out) {
   out = Eigen::Map<const Eigen::VectorXf>(v.data(), static_cast<Eigen::Index>(v.size()));
 }
 
-void PioneerRobot::recover(bool pioneer_failed) {
+void PioneerRobot::recover(Device failed) {
   ++reconnects_;
-  // A silent link (no SIPs for the SIP timeout) is as dead as a hung-up one: open it again.
-  if ((pioneer_failed || arcos_->lost()) && !arcos_->reconnect())
+  // A silent link (no SIPs or statuses for the timeout) is as dead as a hung-up one: open it again.
+  if ((failed == Device::kPioneer || arcos_->lost()) && !arcos_->reconnect())
     throw LinkError("pioneer: link lost and reconnecting failed within the reconnect window");
-  if (ir_->lost() && !ir_->reconnect()) throw LinkError("ir: link lost and reconnecting failed within the reconnect window");
+  if ((failed == Device::kIr || ir_->lost()) && !ir_->reconnect())
+    throw LinkError("ir: link lost and reconnecting failed within the reconnect window");
   throw experiment::EpisodeFault("link lost and reconnected: the action under way was cut short");
 }
 
 void PioneerRobot::wait_sips(int n) {
-  if (!arcos_->wait_sips(n)) recover(true);
-  if (ir_->lost()) recover(false);
+  if (!arcos_->wait_sips(n)) recover(Device::kPioneer);
+  if (ir_->lost()) recover(Device::kIr);
 }
 
 void PioneerRobot::halt() {
-  if (!arcos_->halt(options_.stop_timeout_sips)) recover(true);
+  if (!arcos_->halt(options_.stop_timeout_sips)) recover(Device::kPioneer);
 }
 
 void PioneerRobot::ensure_enabled() {
-  if (!arcos_->ensure_motors_enabled()) recover(true);
+  if (!arcos_->ensure_motors_enabled()) recover(Device::kPioneer);
 }
 
 void PioneerRobot::drive(double speed_mps, double turn_rate_rps) {
@@ -56,7 +57,7 @@ void PioneerRobot::drive(double speed_mps, double turn_rate_rps) {
   next_check_ = arcos_->state().cycles + static_cast<std::uint64_t>(check_every_);
   checks_left_ = 3;  // a robot that never follows is not retried for ever
   commanded_ = {speed_mps, turn_rate_rps};
-  if (!arcos_->vel(speed_mps) || !arcos_->rvel(turn_rate_rps)) recover(true);
+  if (!arcos_->vel(speed_mps) || !arcos_->rvel(turn_rate_rps)) recover(Device::kPioneer);
 }
 
 bool PioneerRobot::check_speeds() {
@@ -70,16 +71,19 @@ bool PioneerRobot::check_speeds() {
       std::abs(st.rot_vel_rps - commanded_.turn_rate_rps) <= options_.turn_tolerance_rps)
     return false;
   ++arcos_->session().stats().motion_retries;
-  if (!arcos_->vel(commanded_.speed_mps) || !arcos_->rvel(commanded_.turn_rate_rps)) recover(true);
+  arcos_->session().flush_device();
+  if (!arcos_->vel(commanded_.speed_mps) || !arcos_->rvel(commanded_.turn_rate_rps)) recover(Device::kPioneer);
   return true;
 }
 
 void PioneerRobot::check_goal() {
   if (!options_.platform || options_.position_fix != PositionFix::kSimSetPose) return;
   std::optional<protocol::SimStat> s;
-  for (int ask = 0; ask < arcos_->options().command_tries && !s; ++ask) {
-    if (arcos_->lost()) recover(true);
-    s = arcos_->sim_stat(std::chrono::milliseconds(500));
+  // SIMSTAT is long (a byte lost in 50 loses it): asked more often than a short command is sent.
+  for (int ask = 0; ask < 4 * arcos_->options().command_tries && !s; ++ask) {
+    if (arcos_->lost()) recover(Device::kPioneer);
+    if (ask > 0) arcos_->session().flush_device();
+    s = arcos_->sim_stat_within(arcos_->options().confirm_sips);
   }
   if (!s) throw LinkError("pioneer: no SIMSTAT reply: the platform detection cannot be confirmed");
   const PioneerOptions::Platform& p = *options_.platform;
@@ -140,7 +144,7 @@ experiment::StepOutcome PioneerRobot::act(int action) {
   if (!options_.lab_timing || out.goal) halt();
   if (!out.goal) {
     // The level of a fresh IRSTATUS, in case the IRPLATFORM edge was lost.
-    if (!ir_->wait_statuses(1)) recover(false);
+    if (!ir_->wait_statuses(1)) recover(Device::kIr);
     out.goal = ir_->platform();
   }
   if (out.goal) {
@@ -157,7 +161,7 @@ void PioneerRobot::start_episode(const experiment::Pose& start) {
   switch (options_.position_fix) {
     case PositionFix::kSimSetPose:
       // SIMSTAT confirms the placement (a lost SIM_SET_POSE would start the episode where the last one ended).
-      if (!arcos_->place(start.x_m, start.y_m, start.heading_rad)) recover(true);
+      if (!arcos_->place(start.x_m, start.y_m, start.heading_rad)) recover(Device::kPioneer);
       // Let the sonar ring see the new surroundings before the first decision (two sweeps of the front).
       wait_sips(8);
       estimate_.reset(start, arcos_->state());
@@ -173,7 +177,7 @@ void PioneerRobot::start_episode(const experiment::Pose& start) {
     }
   }
   // A fresh IRSTATUS level (not the one from where the last episode ended) before the detection window opens.
-  if (!ir_->wait_statuses(2)) recover(false);
+  if (!ir_->wait_statuses(2)) recover(Device::kIr);
   ir_->arm();
 }
 

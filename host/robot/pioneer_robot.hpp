@@ -77,7 +77,8 @@ class PioneerRobot final : public experiment::Robot {
   void wait_sips(int n);
   // Reconnects the device that failed (LinkError when that fails within the reconnect window), then throws
   // EpisodeFault: the action under way was cut short, so the episode is not a result.
-  [[noreturn]] void recover(bool pioneer_failed);
+  enum class Device { kPioneer, kIr };
+  [[noreturn]] void recover(Device failed);
   void halt();
   bool avoid();
   // Sends the speeds and remembers them, for check_speeds.

@@ -55,3 +55,16 @@ if(TARGET wmaze-sim AND TARGET wmaze_app AND TARGET wmaze_sim_devices)
   add_test(NAME sil_tcp_test COMMAND sil_tcp_test)
   set_tests_properties(sil_tcp_test PROPERTIES TIMEOUT 300)
 endif()
+
+# A faulty link never yields a wrong result: wmaze sim-run / wmaze run through wmaze-sim's faults and hang-ups.
+if(TARGET wmaze-sim AND TARGET wmaze_app)
+  add_executable(sil_fault_test fault_test.cpp sim_test_main.cpp)
+  target_link_libraries(sil_fault_test PRIVATE wmaze_app GTest::gtest)
+  target_compile_definitions(sil_fault_test PRIVATE
+    WMAZE_SIM_PROGRAM="$<TARGET_FILE:wmaze-sim>"
+    WMAZE_PROGRAM="$<TARGET_FILE:wmaze>")
+  add_dependencies(sil_fault_test wmaze-sim wmaze)
+  wmaze_warnings(sil_fault_test)
+  add_test(NAME sil_fault_test COMMAND sil_fault_test)
+  set_tests_properties(sil_fault_test PROPERTIES TIMEOUT 900)
+endif()

@@ -45,6 +45,9 @@ struct FakePioneer {
   bool stale_session = false;   // streams SIPs until it sees a CLOSE
   std::vector<std::array<std::int64_t, 3>> poses{{0, 0, 0}};
   std::vector<protocol::SonarReading> sonar;  // sent once, in the first SIP
+  std::atomic<int> ignore_enables{0};         // ENABLE 1 commands to lose (the motors stay disabled)
+  std::atomic<bool> motors{false};            // the SIP's motors-enabled bit, set by ENABLE
+  std::atomic<bool> sonar_on{false};          // the SIP's sonar bit, set by SONAR
   std::atomic<bool> open{false};
   std::atomic<std::size_t> sip_index{0};
   std::atomic<int> closes{0};
@@ -55,7 +58,7 @@ struct FakePioneer {
     s.x_pos = poses[i][0];
     s.y_pos = poses[i][1];
     s.th_pos = poses[i][2];
-    s.flags = 1;
+    s.flags = (motors ? 1 : 0) | (sonar_on ? 2 : 0);
     s.battery = 130;
     if (sip_index == 0) {
       for (const auto& r : sonar) s.sonar[s.sonar_count++] = r;
@@ -68,6 +71,15 @@ struct FakePioneer {
   std::unique_ptr<FakeDevice> start() {
     return std::make_unique<FakeDevice>(
         [this](std::uint8_t id, std::span<const std::uint8_t> payload, FakeDevice& d) {
+          if (open && (id == protocol::command::kEnable || id == protocol::command::kSonar)) {
+            const bool on = payload.size() >= 2 && payload[1] != 0;
+            if (id == protocol::command::kSonar) {
+              sonar_on = on;
+            } else if (!(on && ignore_enables > 0 && ignore_enables-- > 0)) {
+              motors = on;
+            }
+            return;
+          }
           if (open && id == protocol::command::kConfig) {
             protocol::ConfigPacket c;
             c.robot_type.assign("Pioneer");
@@ -133,6 +145,32 @@ TEST(ArcosClient, handshakes_opens_with_an_int_and_reads_config_and_sips) {
   }
   EXPECT_TRUE(open_with_int);
   EXPECT_TRUE(enable);
+}
+
+TEST(ArcosClient, enable_is_sent_again_until_the_sips_show_the_motors_enabled) {
+  FakePioneer script;
+  script.ignore_enables = 2;
+  auto dev = script.start();
+  asio::io_context io;
+  robot::ArcosClient c(io, fast_options());
+  c.connect(dev->path());
+  EXPECT_TRUE(c.state().motors_enabled);
+  EXPECT_EQ(c.stats().enable_retries, 2u);
+}
+
+TEST(ArcosClient, motors_that_never_enable_are_a_clear_error_not_a_silent_run) {
+  FakePioneer script;
+  script.ignore_enables = 1000;
+  auto dev = script.start();
+  asio::io_context io;
+  robot::ArcosClient c(io, fast_options());
+  try {
+    c.connect(dev->path());
+    FAIL() << "connected with the motors disabled";
+  } catch (const robot::LinkError& e) {
+    EXPECT_NE(std::string(e.what()).find("motors stay disabled"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(c.stats().enable_retries, 5u);  // 6 tries
 }
 
 TEST(ArcosClient, retries_sync0_when_the_device_stays_silent) {
@@ -208,6 +246,7 @@ TEST(ArcosClient, gives_up_on_a_device_that_never_answers) {
 
 // A scripted IR board: handshake, CONFIG -> IRCONFIG, and what the test queues.
 struct FakeIr {
+  std::atomic<int> ignore_configs{0};  // CONFIG commands to leave unanswered (a lost request or reply)
   std::atomic<bool> open{false};
   std::atomic<int> detected{0};
   std::atomic<bool> send_platform_event{false};
@@ -217,6 +256,10 @@ struct FakeIr {
     return std::make_unique<FakeDevice>(
         [this](std::uint8_t id, std::span<const std::uint8_t>, FakeDevice& d) {
           if (open) {
+            if (id == protocol::command::kConfig && ignore_configs > 0) {
+              --ignore_configs;
+              return;
+            }
             if (id == protocol::command::kConfig) {
               protocol::IrConfig c;
               c.threshold = 128;
@@ -266,6 +309,29 @@ TEST(IrClient, configures_threshold_debounce_and_period) {
   EXPECT_EQ(values[100], 150);
   EXPECT_EQ(values[101], 30);
   EXPECT_EQ(values[102], 50);
+}
+
+TEST(IrClient, config_is_sent_again_when_no_irconfig_comes_back_as_sync0_is) {
+  FakeIr script;
+  script.ignore_configs = 3;
+  auto dev = script.start();
+  asio::io_context io;
+  robot::IrOptions o;
+  o.session.sync_timeout = milliseconds(200);
+  o.reply_timeout = milliseconds(200);
+  robot::IrClient c(io, o);
+  c.connect(dev->path());
+  EXPECT_EQ(c.stats().config_retries, 3u);
+  FakeIr silent;
+  silent.ignore_configs = 1000;
+  auto dev2 = silent.start();
+  robot::IrClient d(io, o);
+  try {
+    d.connect(dev2->path());
+    FAIL() << "connected without an IRCONFIG";
+  } catch (const robot::LinkError& e) {
+    EXPECT_NE(std::string(e.what()).find("no IRCONFIG reply to CONFIG after 6 tries"), std::string::npos) << e.what();
+  }
 }
 
 TEST(IrClient, a_lost_platform_event_is_recovered_from_the_status_level) {

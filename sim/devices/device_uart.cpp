@@ -39,7 +39,10 @@ void DeviceUart::flush_delayed() {
     chunk[n++] = held_out_.front().byte;
     held_out_.pop_front();
   }
-  if (n > 0 && transport_ != nullptr) transport_->write(std::span<const std::uint8_t>(chunk.data(), n));
+  if (n > 0 && transport_ != nullptr) {
+    transport_->write(std::span<const std::uint8_t>(chunk.data(), n));
+    bytes_sent_ += n;
+  }
 }
 
 std::size_t DeviceUart::do_write(std::span<const std::uint8_t> bytes) {
@@ -47,6 +50,7 @@ std::size_t DeviceUart::do_write(std::span<const std::uint8_t> bytes) {
   if (transport_ == nullptr) return bytes.size();  // no client: the line is open, the bytes go nowhere
   if (!rates_.any()) {
     transport_->write(bytes);
+    bytes_sent_ += bytes.size();
     return bytes.size();
   }
   std::array<std::uint8_t, 512> buf{};
@@ -65,7 +69,10 @@ std::size_t DeviceUart::do_write(std::span<const std::uint8_t> bytes) {
         held_out_.push_back({held_out_.empty() ? now_ms_ + rates_.delay_ms : held_out_.back().release_ms, buf[i]});
       }
     }
-    if (direct > 0) transport_->write(std::span<const std::uint8_t>(buf.data(), direct));
+    if (direct > 0) {
+      transport_->write(std::span<const std::uint8_t>(buf.data(), direct));
+      bytes_sent_ += direct;
+    }
     done += take;
   }
   return bytes.size();

@@ -42,6 +42,9 @@ class DeviceUart final : public hal::Uart {
   void set_readable(bool readable) { readable_ = readable; }
   [[nodiscard]] bool readable() const { return readable_; }
   [[nodiscard]] std::uint64_t bytes_out() const { return bytes_out_; }
+  // Bytes handed to the transport (bytes_out less those dropped or still held back by a delay fault): what the
+  // client can read, so what the max-speed clock waits for.
+  [[nodiscard]] std::uint64_t bytes_sent() const { return bytes_sent_; }
   [[nodiscard]] std::uint64_t bytes_in() const { return bytes_in_; }
   // Writes whose release time has come (delayed bytes); called every tick.
   void flush_delayed();
@@ -69,6 +72,7 @@ class DeviceUart final : public hal::Uart {
   };
   std::deque<Held> held_out_;
   std::uint64_t bytes_out_ = 0;
+  std::uint64_t bytes_sent_ = 0;
   std::uint64_t bytes_in_ = 0;
 };
 

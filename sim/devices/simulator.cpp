@@ -490,7 +490,8 @@ void Simulator::run(const std::atomic<bool>& stop) {
       if (drained) {
         service_io(0);
         // A few ms at once; stop as soon as something was written, so the next check waits for it.
-        const std::array<std::uint64_t, kDeviceCount> out_before{ports_[0].uart->bytes_out(), ports_[1].uart->bytes_out()};
+        // Bytes the client can read (a byte held back by a delay fault is waited for once it goes out).
+        const std::array<std::uint64_t, kDeviceCount> out_before{ports_[0].uart->bytes_sent(), ports_[1].uart->bytes_sent()};
         // Reads from before the next write do not count (consumed before it, as the client may be quick).
         for (Port& p : ports_) p.pty.client_read();
         for (int i = 0; i < 4; ++i) {
@@ -498,7 +499,7 @@ void Simulator::run(const std::atomic<bool>& stop) {
           bool wrote = false;
           for (int k = 0; k < kDeviceCount; ++k) {
             Port& p = ports_[static_cast<std::size_t>(k)];
-            if (p.uart->bytes_out() == out_before[static_cast<std::size_t>(k)]) continue;
+            if (p.uart->bytes_sent() == out_before[static_cast<std::size_t>(k)]) continue;
             wrote = true;
             p.client_has_read = false;
             p.unread_output = true;

@@ -247,6 +247,7 @@ TEST(ArcosClient, gives_up_on_a_device_that_never_answers) {
 // A scripted IR board: handshake, CONFIG -> IRCONFIG, and what the test queues.
 struct FakeIr {
   std::atomic<int> ignore_configs{0};  // CONFIG commands to leave unanswered (a lost request or reply)
+  std::atomic<int> threshold{128}, debounce{20}, period{100};
   std::atomic<bool> open{false};
   std::atomic<int> detected{0};
   std::atomic<bool> send_platform_event{false};
@@ -254,15 +255,24 @@ struct FakeIr {
 
   std::unique_ptr<FakeDevice> start() {
     return std::make_unique<FakeDevice>(
-        [this](std::uint8_t id, std::span<const std::uint8_t>, FakeDevice& d) {
+        [this](std::uint8_t id, std::span<const std::uint8_t> payload, FakeDevice& d) {
           if (open) {
+            // IRTHRESH, IRDEBOUNCE, IRPERIOD: kept and reported in the IRCONFIG, as the board does.
+            if ((id == protocol::command::kIrThresh || id == protocol::command::kIrDebounce ||
+                 id == protocol::command::kIrPeriod) && payload.size() >= 3) {
+              const int v = payload[1] | payload[2] << 8;
+              (id == protocol::command::kIrThresh ? threshold : id == protocol::command::kIrDebounce ? debounce : period) = v;
+              return;
+            }
             if (id == protocol::command::kConfig && ignore_configs > 0) {
               --ignore_configs;
               return;
             }
             if (id == protocol::command::kConfig) {
               protocol::IrConfig c;
-              c.threshold = 128;
+              c.threshold = threshold;
+              c.debounce_ms = debounce;
+              c.period_ms = period;
               c.firmware_version.assign("fake");
               std::array<std::uint8_t, 64> buf{};
               d.write(std::span(buf.data(), protocol::encode_ir_config(c, buf)));

@@ -19,6 +19,9 @@ target_link_libraries(wmaze_firmware_core PUBLIC wmaze::protocol)
 target_compile_features(wmaze_firmware_core PUBLIC cxx_std_20)
 wmaze_warnings(wmaze_firmware_core)
 wmaze_freestanding(wmaze_firmware_core)
+# Its classes have vtables but no type info (-fno-rtti): UBSan's vptr check in a user compiled with RTTI would
+# reference the typeinfo that was never emitted, so the users of the cores go without that one check.
+target_compile_options(wmaze_firmware_core INTERFACE $<$<COMPILE_LANGUAGE:CXX>:-fno-sanitize=vptr>)
 
 if(CMAKE_CROSSCOMPILING)
   include(${CMAKE_CURRENT_SOURCE_DIR}/images/images.cmake)

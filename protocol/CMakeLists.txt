@@ -36,5 +36,9 @@ else()
 endif()
 target_include_directories(wmaze_protocol_freestanding_check PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_options(wmaze_protocol_freestanding_check PRIVATE -fno-stack-protector)
+# Never instrumented (a sanitizer build, e.g. the asan preset, sets -fsanitize globally): the runtimes are exactly
+# what this check proves protocol/ does not need, and -nostdlib leaves their symbols undefined.
+target_compile_options(wmaze_protocol_freestanding_check PRIVATE -fno-sanitize=all)
+target_link_options(wmaze_protocol_freestanding_check PRIVATE -fno-sanitize=all)
 wmaze_warnings(wmaze_protocol_freestanding_check)
 wmaze_freestanding(wmaze_protocol_freestanding_check)

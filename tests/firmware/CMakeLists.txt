@@ -7,7 +7,8 @@ add_executable(wmaze_firmware_tests core_cases_test.cpp injection_link_test.cpp 
 target_link_libraries(wmaze_firmware_tests PRIVATE wmaze_firmware_cases GTest::gtest_main)
 wmaze_warnings(wmaze_firmware_tests)
 include(GoogleTest)
-gtest_discover_tests(wmaze_firmware_tests TEST_PREFIX "firmware." DISCOVERY_TIMEOUT 30)
+gtest_discover_tests(wmaze_firmware_tests TEST_PREFIX "firmware." DISCOVERY_TIMEOUT 30 PROPERTIES LABELS input)
+wmaze_input_test(wmaze_firmware_tests)
 
 # Boots a cross image in QEMU on ptys it owns and checks the protocol over the serial line.
 add_executable(wmaze_qemu_conformance qemu_conformance.cpp)

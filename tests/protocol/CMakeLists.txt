@@ -8,7 +8,8 @@ add_executable(protocol_tests
   messages_test.cpp)
 target_link_libraries(protocol_tests PRIVATE wmaze::protocol GTest::gtest_main)
 wmaze_warnings(protocol_tests)
-gtest_discover_tests(protocol_tests DISCOVERY_TIMEOUT 30)
+gtest_discover_tests(protocol_tests DISCOVERY_TIMEOUT 30 PROPERTIES LABELS input)
+wmaze_input_test(protocol_tests)
 
 # wmaze-proto end to end (runs the binary).
 add_executable(wmaze_proto_cli_tests cli_test.cpp)
@@ -16,11 +17,13 @@ target_link_libraries(wmaze_proto_cli_tests PRIVATE wmaze::protocol nlohmann_jso
 target_compile_definitions(wmaze_proto_cli_tests PRIVATE WMAZE_PROTO_BIN="$<TARGET_FILE:wmaze-proto>")
 add_dependencies(wmaze_proto_cli_tests wmaze-proto)
 wmaze_warnings(wmaze_proto_cli_tests)
-gtest_discover_tests(wmaze_proto_cli_tests DISCOVERY_TIMEOUT 30)
+gtest_discover_tests(wmaze_proto_cli_tests DISCOVERY_TIMEOUT 30 PROPERTIES LABELS input)
+wmaze_input_test(wmaze_proto_cli_tests)
 
 # The fuzzers' properties on their seed corpora and on every kept crash input, in the normal build.
 add_executable(protocol_fuzz_replay_tests fuzz_replay_test.cpp)
 target_link_libraries(protocol_fuzz_replay_tests PRIVATE wmaze::protocol GTest::gtest_main)
 target_compile_definitions(protocol_fuzz_replay_tests PRIVATE WMAZE_FUZZ_DIR="${PROJECT_SOURCE_DIR}/tests/fuzz")
 wmaze_warnings(protocol_fuzz_replay_tests)
-gtest_discover_tests(protocol_fuzz_replay_tests DISCOVERY_TIMEOUT 30)
+gtest_discover_tests(protocol_fuzz_replay_tests DISCOVERY_TIMEOUT 30 PROPERTIES LABELS input)
+wmaze_input_test(protocol_fuzz_replay_tests)

@@ -22,73 +22,83 @@ std::uint32_t DecoderCounters::total_rejected_bytes() const noexcept {
   return sum;
 }
 
-DecoderEvent FrameDecoder::step(std::uint8_t byte) noexcept {
-  switch (state_) {
-    case State::kHunt: {
-      if (byte != kSync1) {
-        ++garbage_;
-        return {};
-      }
-      const DecoderEvent garbage = end_garbage();
-      frame_[0] = byte;
-      frame_len_ = 1;
-      state_ = State::kExpectSync2;
-      return garbage;
-    }
-    case State::kExpectSync2:
-      frame_[frame_len_++] = byte;
-      if (byte != kSync2) return reject(RejectCause::kBadHeader);
-      state_ = State::kCount;
-      return {};
-    case State::kCount:
-      frame_[frame_len_++] = byte;
-      if (byte < kMinCount || byte > kMaxCount) return reject(RejectCause::kBadCount);
-      frame_end_ = kHeaderBytes + byte;
-      state_ = State::kBody;
-      return {};
-    case State::kBody:  // ID and data: count - 2 >= 1 bytes
-      frame_[frame_len_++] = byte;
-      if (frame_len_ == frame_end_ - kChecksumBytes) state_ = State::kChecksumHigh;
-      return {};
-    case State::kChecksumHigh:
-      frame_[frame_len_++] = byte;
-      state_ = State::kChecksumLow;
-      return {};
-    case State::kChecksumLow: {
-      frame_[frame_len_++] = byte;
-      const std::span<const std::uint8_t> frame(frame_.data(), frame_len_);
-      const FrameView view(frame);
-      const auto received = static_cast<std::uint16_t>((frame_[frame_len_ - 2] << 8) | byte);
-      if (checksum(view.body()) != received) return reject(RejectCause::kBadChecksum);
-      state_ = State::kHunt;
-      ++counters_.frames;
-      counters_.frame_bytes += static_cast<std::uint32_t>(frame_len_);
-      return {DecoderEvent::Kind::kFrame, RejectCause::kGarbage, frame_len_, frame};
-    }
-  }
-  return {};
+// The body (ID and data) starts at start_ + 3: its pairs begin at that parity, so their sum is a difference
+// of two running sums, the one just before the body (start_ + 1) and the one of the last whole pair.
+bool FrameDecoder::checksum_matches() const noexcept {
+  const Position body = start_ + static_cast<Position>(kHeaderBytes);
+  const Position length = end_ - body - static_cast<Position>(kChecksumBytes);
+  const Position pairs = length / 2;
+  const Position last_pair = body + 2 * pairs - 2;  // == start_ + 1 when there is none
+  auto sum = static_cast<std::uint16_t>(pair_sums_[last_pair % kWindow] - pair_sums_[(start_ + 1) % kWindow]);
+  if (length % 2 != 0) sum = static_cast<std::uint16_t>(sum ^ at(body + length - 1));
+  const auto received = static_cast<std::uint16_t>((at(end_ - 2) << 8) | at(end_ - 1));
+  return sum == received;
 }
 
-// Rejects the candidate frame up to its next FA and queues the rest for rescanning, in front of any
-// bytes still queued. While rescanning, the candidate's bytes are the ones just before replay_pos_
-// (the candidate began after the rejection that filled the queue), so stepping back re-queues them.
-DecoderEvent FrameDecoder::reject(RejectCause cause) noexcept {
-  std::size_t keep_from = 1;
-  while (keep_from < frame_len_ && frame_[keep_from] != kSync1) ++keep_from;
-  const std::size_t requeue = frame_len_ - keep_from;
-  if (replay_pos_ < replay_len_) {
-    replay_pos_ -= requeue;
-  } else {
-    for (std::size_t i = 0; i < requeue; ++i) replay_[i] = frame_[keep_from + i];
-    replay_pos_ = 0;
-    replay_len_ = requeue;
+// Each state falls through to the next while the bytes it needs are already in the window, so a candidate
+// met in a rescan takes one call, not one per header byte.
+bool FrameDecoder::step(DecoderEvent& e) noexcept {
+  e = {};
+  switch (state_) {
+    case State::kHunt:
+      if (cursor_ == head_) return false;
+      if (at(cursor_) != kSync1) {
+        ++garbage_;
+        ++cursor_;
+        return true;
+      }
+      e = end_garbage();
+      start_ = cursor_++;
+      state_ = State::kExpectSync2;
+      if (e.kind != DecoderEvent::Kind::kNone) return true;
+      [[fallthrough]];
+    case State::kExpectSync2:
+      if (cursor_ == head_) return false;
+      if (at(cursor_++) != kSync2) {
+        e = reject(RejectCause::kBadHeader, cursor_);
+        return true;
+      }
+      state_ = State::kCount;
+      [[fallthrough]];
+    case State::kCount: {
+      if (cursor_ == head_) return false;
+      const std::uint8_t count = at(cursor_++);
+      if (count < kMinCount || count > kMaxCount) {
+        e = reject(RejectCause::kBadCount, cursor_);
+        return true;
+      }
+      end_ = start_ + static_cast<Position>(kHeaderBytes + count);
+      state_ = State::kWhole;
+      [[fallthrough]];
+    }
+    case State::kWhole: {
+      if (head_ - start_ < end_ - start_) return false;
+      if (!checksum_matches()) {
+        e = reject(RejectCause::kBadChecksum, end_);
+        return true;
+      }
+      const std::size_t length = end_ - start_;
+      ++counters_.frames;
+      counters_.frame_bytes += static_cast<std::uint32_t>(length);
+      e = {DecoderEvent::Kind::kFrame, RejectCause::kGarbage, length, std::span<const std::uint8_t>(from(start_), length)};
+      cursor_ = end_;
+      state_ = State::kHunt;
+      return true;
+    }
   }
+  return false;
+}
+
+DecoderEvent FrameDecoder::reject(RejectCause cause, Position extent_end) noexcept {
+  const Position extent = extent_end - start_;
+  Position keep = 1;
+  while (keep < extent && at(start_ + keep) != kSync1) ++keep;
   const auto c = static_cast<std::size_t>(cause);
   ++counters_.rejected_spans[c];
-  counters_.rejected_bytes[c] += static_cast<std::uint32_t>(keep_from);
+  counters_.rejected_bytes[c] += keep;
+  cursor_ = start_ + keep;
   state_ = State::kHunt;
-  frame_len_ = 0;
-  return {DecoderEvent::Kind::kRejected, cause, keep_from, std::span<const std::uint8_t>(frame_.data(), keep_from)};
+  return {DecoderEvent::Kind::kRejected, cause, keep, std::span<const std::uint8_t>(from(start_), keep)};
 }
 
 DecoderEvent FrameDecoder::end_garbage() noexcept {

@@ -5,8 +5,10 @@ add_executable(protocol_tests
   framing_test.cpp
   decoder_test.cpp
   args_test.cpp
-  messages_test.cpp)
+  messages_test.cpp
+  decoder_oracle_test.cpp)
 target_link_libraries(protocol_tests PRIVATE wmaze::protocol GTest::gtest_main)
+target_compile_definitions(protocol_tests PRIVATE WMAZE_FUZZ_DIR="${PROJECT_SOURCE_DIR}/tests/fuzz")
 wmaze_warnings(protocol_tests)
 gtest_discover_tests(protocol_tests DISCOVERY_TIMEOUT 30)
 

@@ -47,16 +47,27 @@ struct DecoderEvent {
   FrameView frame() const noexcept { return FrameView(data); }
 };
 
-// Hunt FA, FB, count, body, checksum. After a rejected frame it rescans the rejected bytes that
-// follow the frame's FA (from the next FA on), so a good frame starting inside a bad one is never lost.
-// No heap, no time: call finish() at the end of the input or after an inter-byte timeout.
+// Hunt FA, FB, count, then wait for the whole frame and check its checksum. After a rejected frame it
+// resumes at the next FA inside the rejected bytes, so a good frame starting inside a bad one is never lost.
+// The bytes since the candidate's FA stay in a window, and running sums of byte pairs make each candidate's
+// checksum two lookups: a rescan costs one step per candidate FA, not one per byte after it, so the worst
+// case (FA FB CC repeated) is linear in the input. No heap, no time: call finish() at the end of the input
+// or after an inter-byte timeout.
 class FrameDecoder {
  public:
   // Feeds one byte; `on_event(const DecoderEvent&)` is called for each frame or span it completes.
   template <typename OnEvent>
   void feed(std::uint8_t byte, OnEvent&& on_event) {
-    emit(step(byte), on_event);
-    while (replay_pos_ < replay_len_) emit(step(replay_[replay_pos_++]), on_event);
+    push(byte);
+    // The two commonest bytes take no call: noise while hunting, and a frame's inside before its end.
+    if (state_ == State::kHunt && byte != kSync1) {
+      ++garbage_;
+      ++cursor_;
+      return;
+    }
+    if (state_ == State::kWhole && head_ - start_ < end_ - start_) return;
+    DecoderEvent e;
+    while (step(e)) emit(e, on_event);
   }
 
   template <typename OnEvent>
@@ -67,9 +78,10 @@ class FrameDecoder {
   // Ends the input: a frame in progress is reported truncated (and its tail rescanned), pending garbage reported.
   template <typename OnEvent>
   void finish(OnEvent&& on_event) {
+    DecoderEvent e;
     while (state_ != State::kHunt) {
-      emit(reject(RejectCause::kTruncated), on_event);
-      while (replay_pos_ < replay_len_) emit(step(replay_[replay_pos_++]), on_event);
+      emit(reject(RejectCause::kTruncated, head_), on_event);
+      while (step(e)) emit(e, on_event);
     }
     emit(end_garbage(), on_event);
   }
@@ -79,12 +91,31 @@ class FrameDecoder {
   bool idle() const noexcept { return state_ == State::kHunt && garbage_ == 0; }
 
  private:
-  enum class State : std::uint8_t { kHunt, kExpectSync2, kCount, kBody, kChecksumHigh, kChecksumLow };
+  enum class State : std::uint8_t { kHunt, kExpectSync2, kCount, kWhole };
+  // Positions count input bytes and wrap; only differences and positions modulo kWindow are used.
+  using Position = std::uint32_t;
+  static constexpr Position kWindow = 256;
+  static_assert(kWindow >= kMaxFrameBytes && (kWindow & (kWindow - 1)) == 0);
 
-  // The state machine: consumes one byte, returns the event it completes (kind kNone if none).
-  DecoderEvent step(std::uint8_t byte) noexcept;
-  DecoderEvent reject(RejectCause cause) noexcept;
+  // Stores the byte and the pair sum it completes.
+  void push(std::uint8_t byte) noexcept {
+    const Position p = head_++;
+    window_[p % kWindow] = byte;
+    window_[p % kWindow + kWindow] = byte;
+    const Position q = p - 1;  // the pair (b[q], b[p]); at the very first byte it sums with the window's zero
+    std::uint16_t& sum = running_sum_[q % 2];
+    sum = static_cast<std::uint16_t>(sum + ((at(q) << 8) | byte));
+    pair_sums_[q % kWindow] = sum;
+  }
+  // Examines the byte at cursor_ (or, waiting for a whole frame, its end); false when it needs more input.
+  // `e` is the event completed (kind kNone if none).
+  bool step(DecoderEvent& e) noexcept;
+  // Rejects the candidate [start_, extent_end) up to its next FA, where hunting resumes.
+  DecoderEvent reject(RejectCause cause, Position extent_end) noexcept;
   DecoderEvent end_garbage() noexcept;
+  bool checksum_matches() const noexcept;
+  std::uint8_t at(Position p) const noexcept { return window_[p % kWindow]; }
+  const std::uint8_t* from(Position p) const noexcept { return &window_[p % kWindow]; }
 
   template <typename OnEvent>
   static void emit(const DecoderEvent& e, OnEvent& on_event) {
@@ -92,12 +123,15 @@ class FrameDecoder {
   }
 
   State state_ = State::kHunt;
-  std::array<std::uint8_t, kMaxFrameBytes> frame_{};   // the candidate frame, from its FA
-  std::size_t frame_len_ = 0;
-  std::size_t frame_end_ = 0;                          // header + count once the count is known
-  std::array<std::uint8_t, kMaxFrameBytes> replay_{};  // rejected bytes still to rescan
-  std::size_t replay_pos_ = 0;
-  std::size_t replay_len_ = 0;
+  // Every byte is stored twice, at p and p + kWindow, so any kWindow bytes read as one contiguous span.
+  std::array<std::uint8_t, 2 * kWindow> window_{};
+  // pair_sums_[p]: sum (mod 2^16) of the big-endian pairs (b[q] << 8 | b[q + 1]) for q <= p, q = p mod 2.
+  std::array<std::uint16_t, kWindow> pair_sums_{};
+  std::array<std::uint16_t, 2> running_sum_{};  // the latest pair sum of each parity
+  Position head_ = 0;    // bytes fed
+  Position cursor_ = 0;  // the next byte to examine
+  Position start_ = 0;   // the candidate's FA
+  Position end_ = 0;     // one past the candidate's checksum, once the count is known
   std::uint32_t garbage_ = 0;  // garbage bytes not yet reported
   DecoderCounters counters_;
 };

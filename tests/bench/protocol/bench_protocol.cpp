@@ -1,4 +1,5 @@
-// Decode throughput of protocol/ on a realistic SIP stream, clean and with line garbage (MB/s via SetBytesProcessed).
+// Decode throughput of protocol/ (MB/s via SetBytesProcessed): a realistic SIP stream, clean and with line garbage;
+// random bytes beside adversarial ones for the resynchronisation.
 #include <benchmark/benchmark.h>
 
 #include <cstdint>
@@ -81,6 +82,56 @@ void frame_and_sip_decoder(benchmark::State& state, int garbage_per_mille) {
   }
   state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations()) * static_cast<std::int64_t>(stream.size()));
 }
+
+// Resynchronisation: random bytes beside inputs built to make a rescanning decoder re-read every byte many
+// times: with a header FA FB CC (the largest count, 204) every three bytes, each byte lies inside 69 candidate frames.
+std::vector<std::uint8_t> random_bytes(std::size_t n) {
+  std::mt19937_64 rng(7);
+  std::vector<std::uint8_t> out(n);
+  for (auto& b : out) b = static_cast<std::uint8_t>(rng());
+  return out;
+}
+
+std::vector<std::uint8_t> repeated(std::initializer_list<std::uint8_t> unit, std::size_t n) {
+  std::vector<std::uint8_t> out;
+  while (out.size() + unit.size() <= n) out.insert(out.end(), unit);
+  return out;
+}
+
+// A maximal header, then FA bytes to the end of its frame: every one a candidate.
+std::vector<std::uint8_t> max_headers_full_of_fa(std::size_t n) {
+  std::vector<std::uint8_t> out;
+  while (out.size() + wp::kMaxFrameBytes <= n) {
+    out.insert(out.end(), {wp::kSync1, wp::kSync2, static_cast<std::uint8_t>(wp::kMaxCount)});
+    out.insert(out.end(), wp::kMaxCount, wp::kSync1);
+  }
+  return out;
+}
+
+constexpr std::size_t kResyncBytes = 1 << 20;
+
+void decoder_resync(benchmark::State& state, std::vector<std::uint8_t> (*make)()) {
+  const auto input = make();
+  std::size_t events = 0;
+  for (auto _ : state) {
+    wp::FrameDecoder decoder;
+    auto count = [&](const wp::DecoderEvent& e) { events += e.bytes; };
+    decoder.feed(std::span<const std::uint8_t>(input), count);
+    decoder.finish(count);
+    benchmark::DoNotOptimize(events);
+  }
+  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations()) * static_cast<std::int64_t>(input.size()));
+}
+
+std::vector<std::uint8_t> random_input() { return random_bytes(kResyncBytes); }
+std::vector<std::uint8_t> repeated_fafbcc() { return repeated({0xFA, 0xFB, 0xCC}, kResyncBytes); }
+std::vector<std::uint8_t> repeated_fafb() { return repeated({0xFA, 0xFB}, kResyncBytes); }
+std::vector<std::uint8_t> max_headers_with_fa() { return max_headers_full_of_fa(kResyncBytes); }
+
+BENCHMARK_CAPTURE(decoder_resync, random_bytes, random_input);
+BENCHMARK_CAPTURE(decoder_resync, repeated_FAFBCC, repeated_fafbcc);
+BENCHMARK_CAPTURE(decoder_resync, repeated_FAFB, repeated_fafb);
+BENCHMARK_CAPTURE(decoder_resync, max_headers_full_of_FA, max_headers_with_fa);
 
 BENCHMARK_CAPTURE(frame_decoder, clean_sip_stream, 0);
 BENCHMARK_CAPTURE(frame_decoder, sip_stream_with_garbage, 300);

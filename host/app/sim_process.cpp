@@ -60,7 +60,7 @@ extern "C" void on_stop_signal_with_children(int sig) {
   for (std::size_t i = 0; i < kStopSignals.size(); ++i) {
     if (kStopSignals[i] == sig) ::sigaction(sig, &g_previous[i], nullptr);
   }
-  ::raise(sig);  // delivered when the handler returns, to the disposition this process had before
+  ::raise(sig);  // to the disposition this process had before (at once: SA_NODEFER)
   errno = saved_errno;
 }
 

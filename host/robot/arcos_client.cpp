@@ -43,10 +43,8 @@ LinkError ArcosClient::error(const std::string& what) const { return LinkError("
 template <typename Send, typename Took>
 ArcosClient::Confirm ArcosClient::confirm(Send&& send, Took&& took, std::uint64_t& retries) {
   for (int attempt = 0; attempt < options_.command_tries; ++attempt) {
-    if (attempt > 0) {
-      ++retries;
-      session_.flush_device();
-    }
+    if (attempt > 0) ++retries;
+    if (attempt > 1) session_.flush_device();
     if (!send()) return Confirm::kLost;
     for (int i = 0; i < options_.confirm_sips; ++i) {
       if (took()) return Confirm::kTook;
@@ -62,10 +60,8 @@ bool ArcosClient::request_config() {
   config_.reset();
   const auto deadline = std::chrono::steady_clock::now() + options_.config_timeout;
   for (int attempt = 0; !config_ && std::chrono::steady_clock::now() < deadline && !session_.lost(); ++attempt) {
-    if (attempt > 0) {
-      ++session_.stats().config_retries;
-      session_.flush_device();
-    }
+    if (attempt > 0) ++session_.stats().config_retries;
+    if (attempt > 1) session_.flush_device();
     session_.send_int(protocol::command::kConfig, 1);
     session_.run_until([this] { return config_.has_value(); }, std::chrono::milliseconds(200));
   }
@@ -93,10 +89,8 @@ void ArcosClient::open_session() {
   for (int attempt = 0; state_.sips == first; ++attempt) {
     if (session_.lost()) throw error("link lost after the handshake");
     if (attempt >= options_.command_tries) throw error("no SIP after OPEN (" + std::to_string(attempt) + " tries)");
-    if (attempt > 0) {
-      ++session_.stats().open_retries;
-      session_.flush_device();
-    }
+    if (attempt > 0) ++session_.stats().open_retries;
+    if (attempt > 1) session_.flush_device();
     session_.send_int(protocol::command::kOpen, 1);
     session_.run_until([&] { return state_.sips > first || session_.lost(); }, options_.sip_timeout / 4);
   }
@@ -153,10 +147,8 @@ bool ArcosClient::halt(int max_sips) {
   const int every = sips_to_reach(0.0, 0.0);
   const int tries = std::max(options_.command_tries, (max_sips + every - 1) / every);
   for (int attempt = 0; attempt < tries; ++attempt) {
-    if (attempt > 0) {
-      ++session_.stats().stop_retries;
-      session_.flush_device();
-    }
+    if (attempt > 0) ++session_.stats().stop_retries;
+    if (attempt > 1) session_.flush_device();
     if (!vel(0.0) || !rvel(0.0)) return false;
     const std::uint64_t until = state_.cycles + static_cast<std::uint64_t>(every);
     while (state_.cycles < until) {
@@ -179,16 +171,14 @@ bool ArcosClient::place(double x_m, double y_m, double heading_rad) {
   };
   std::optional<protocol::SimStat> last;
   for (int attempt = 0; attempt < options_.command_tries; ++attempt) {
-    if (attempt > 0) {
-      ++session_.stats().pose_retries;
-      session_.flush_device();
-    }
+    if (attempt > 0) ++session_.stats().pose_retries;
+    if (attempt > 1) session_.flush_device();
     if (!sim_set_pose(x_m, y_m, heading_rad) || !wait_sips(options_.confirm_sips)) return false;
     // SIMSTAT itself may be lost on the way: ask again before counting the pose as not reached.
     std::optional<protocol::SimStat> s;
     for (int ask = 0; ask < options_.command_tries && !s; ++ask) {
       if (lost()) return false;
-      if (ask > 0) session_.flush_device();
+      if (ask > 1) session_.flush_device();
       s = sim_stat_within(options_.confirm_sips);
     }
     if (!s) continue;

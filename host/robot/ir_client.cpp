@@ -31,10 +31,8 @@ void IrClient::open_session() {
     if (session_.lost()) throw LinkError("ir " + path_ + ": link lost after the handshake");
     if (attempt >= options_.command_tries)
       throw LinkError("ir " + path_ + ": no IRSTATUS after OPEN (" + std::to_string(attempt) + " tries)");
-    if (attempt > 0) {
-      ++session_.stats().open_retries;
-      session_.flush_device();
-    }
+    if (attempt > 0) ++session_.stats().open_retries;
+    if (attempt > 1) session_.flush_device();
     session_.send_int(protocol::command::kOpen, 1);
     session_.run_until([&] { return state_.statuses > first || session_.lost(); }, options_.status_timeout / 4);
   }
@@ -87,10 +85,8 @@ bool IrClient::pulse() { return session_.send_command(protocol::command::kPulse)
 std::optional<protocol::IrConfig> IrClient::request_config() {
   const std::uint64_t before = configs_;
   for (int attempt = 0; attempt < options_.command_tries && configs_ == before && !session_.lost(); ++attempt) {
-    if (attempt > 0) {
-      ++session_.stats().config_retries;
-      session_.flush_device();
-    }
+    if (attempt > 0) ++session_.stats().config_retries;
+    if (attempt > 1) session_.flush_device();
     session_.send_int(protocol::command::kConfig, 1);
     session_.run_until([&] { return configs_ > before || session_.lost(); }, options_.reply_timeout);
   }

@@ -81,7 +81,8 @@ class LinkSession {
   bool send_int(std::uint8_t number, std::int32_t value);
   // Writes a frame's worth of zero bytes. A corrupted count byte leaves the device's decoder collecting up to a
   // whole frame, swallowing the commands sent meanwhile; the filler completes that frame (the decoder then
-  // rescans what it swallowed) so a command sent again lands. Sent before every retry.
+  // rescans what it swallowed) so a command sent again lands. Sent before the second retry and later ones (at
+  // 9600 baud it holds the line for 0.2 s, so not before the first).
   bool flush_device();
 
   // Runs all links' handlers until pred() or the wall timeout.

@@ -71,7 +71,6 @@ bool PioneerRobot::check_speeds() {
       std::abs(st.rot_vel_rps - commanded_.turn_rate_rps) <= options_.turn_tolerance_rps)
     return false;
   ++arcos_->session().stats().motion_retries;
-  arcos_->session().flush_device();
   if (!arcos_->vel(commanded_.speed_mps) || !arcos_->rvel(commanded_.turn_rate_rps)) recover(Device::kPioneer);
   return true;
 }
@@ -82,7 +81,7 @@ void PioneerRobot::check_goal() {
   // SIMSTAT is long (a byte lost in 50 loses it): asked more often than a short command is sent.
   for (int ask = 0; ask < 4 * arcos_->options().command_tries && !s; ++ask) {
     if (arcos_->lost()) recover(Device::kPioneer);
-    if (ask > 0) arcos_->session().flush_device();
+    if (ask > 1) arcos_->session().flush_device();
     s = arcos_->sim_stat_within(arcos_->options().confirm_sips);
   }
   if (!s) throw LinkError("pioneer: no SIMSTAT reply: the platform detection cannot be confirmed");

@@ -118,21 +118,35 @@ void expect_the_floor_is_obeyed(const fs::path& folder) {
   }
 }
 
-// The clean run every faulty one is compared with (same learner seed), run once.
-const nlohmann::json& clean_evaluation() {
-  static const nlohmann::json eval = [] {
+// The clean run every faulty one is compared with (same learner seed), run once: its training phase. (The
+// evaluation of one trial after 20 training episodes swings between 13 and 50 moves from run to run without any
+// fault, as timing through the ptys is not bit-deterministic and learning is chaotic; the mean of the 20 training
+// episodes stays within a few moves, 32-39 over 17 runs with and without faults. A robot that never moves spends
+// 50 moves in every episode.)
+const nlohmann::json& clean_training() {
+  static const nlohmann::json training = [] {
     const ProgramRun r = sim_run(2008, "", 0);
     if (r.exit_code != 0) throw std::runtime_error("the clean run failed: " + r.err);
-    return phase(r.folder, "evaluation");
+    return phase(r.folder, "training");
   }();
-  return eval;
+  return training;
+}
+
+// The training mean of a run within the clean run's 95% CI.
+void expect_the_clean_training(const fs::path& folder) {
+  const nlohmann::json& clean = clean_training();
+  const nlohmann::json training = phase(folder, "training");
+  ASSERT_FALSE(training.is_null()) << folder;
+  const double moves = training.at("mean_moves").get<double>();
+  EXPECT_GE(moves, clean.at("ci95").at(0).get<double>()) << folder;
+  EXPECT_LE(moves, clean.at("ci95").at(1).get<double>()) << folder;
 }
 
 // Either a clear failure (exit 1, a message naming the device, the folder if any marked partial) or a result that
-// obeys the floor and lies within the clean run's 95% CI after training.
+// obeys the floor and whose training lies within the clean run's 95% CI.
 void expect_right_or_a_clear_failure(const ProgramRun& r, const std::string& what) {
   SCOPED_TRACE(what);
-  const nlohmann::json& clean = clean_evaluation();
+  const nlohmann::json& clean = clean_training();
   if (r.exit_code != 0) {
     EXPECT_EQ(r.exit_code, 1) << r.err;
     EXPECT_TRUE(r.err.find("pioneer") != std::string::npos || r.err.find("ir ") != std::string::npos ||
@@ -147,16 +161,15 @@ void expect_right_or_a_clear_failure(const ProgramRun& r, const std::string& wha
     return;
   }
   expect_the_floor_is_obeyed(r.folder);
+  expect_the_clean_training(r.folder);
+  const double moves = phase(r.folder, "training").at("mean_moves").get<double>();
   const nlohmann::json eval = phase(r.folder, "evaluation");
   ASSERT_FALSE(eval.is_null()) << r.out;
-  const double moves = eval.at("mean_moves").get<double>();
-  EXPECT_GE(moves, clean.at("ci95").at(0).get<double>()) << r.out;
-  EXPECT_LE(moves, clean.at("ci95").at(1).get<double>()) << r.out;
   const nlohmann::json s = nlohmann::json::parse(slurp(r.folder / "summary.json"));
   EXPECT_EQ(s.value("status", ""), "complete");
-  std::printf("  %s: %.1f moves after training (clean %.1f [%.1f, %.1f]), %d episodes redone\n", what.c_str(), moves,
-              clean.at("mean_moves").get<double>(), clean.at("ci95").at(0).get<double>(),
-              clean.at("ci95").at(1).get<double>(), s.value("episodes_redone", -1));
+  std::printf("  %s: training %.1f moves (clean %.1f [%.1f, %.1f]), %.1f after training, %d episodes redone\n",
+              what.c_str(), moves, clean.at("mean_moves").get<double>(), clean.at("ci95").at(0).get<double>(),
+              clean.at("ci95").at(1).get<double>(), eval.at("mean_moves").get<double>(), s.value("episodes_redone", -1));
 }
 
 void faulty_runs(const std::string& fault, std::initializer_list<int> fault_seeds) {
@@ -207,7 +220,7 @@ TEST(FaultyLinks, hang_ups_of_1_and_5_seconds_are_ridden_out_with_the_default_wi
   };
   int hang_ups = 0;
   for (const char* line : {"hangup pioneer 1000", "hangup pioneer 5000", "hangup ir 5000"}) {
-    ASSERT_TRUE(sips_flowing(100)) << "the run ended (or stalled) before `" << line << "`";
+    ASSERT_TRUE(sips_flowing(500)) << "the run ended (or stalled) before `" << line << "`";
     EXPECT_EQ(sim.control(line), "ok");
     ++hang_ups;
   }
@@ -217,14 +230,16 @@ TEST(FaultyLinks, hang_ups_of_1_and_5_seconds_are_ridden_out_with_the_default_wi
   expect_the_floor_is_obeyed(r.folder);
   const nlohmann::json s = nlohmann::json::parse(slurp(r.folder / "summary.json"));
   EXPECT_EQ(s.value("status", ""), "complete");
-  EXPECT_GE(s.at("links").at("reconnects").get<int>(), hang_ups);
+  // Reconnect attempts of both links (an outage during a reconnect is ridden out by the same recovery).
+  const nlohmann::json& links = s.at("links");
+  EXPECT_GE(links.at("pioneer").at("reconnects").get<int>() + links.at("ir").at("reconnects").get<int>(), hang_ups);
+  EXPECT_GE(links.at("reconnects").get<int>(), 1);
   EXPECT_GE(s.at("episodes_redone").get<int>(), 1);
-  const double moves = phase(r.folder, "evaluation").at("mean_moves").get<double>();
-  const nlohmann::json& clean = clean_evaluation();
-  EXPECT_GE(moves, clean.at("ci95").at(0).get<double>());
-  EXPECT_LE(moves, clean.at("ci95").at(1).get<double>());
-  std::printf("  3 hang-ups: %.1f moves after training, %d reconnects, %d episodes redone\n", moves,
-              s.at("links").at("reconnects").get<int>(), s.at("episodes_redone").get<int>());
+  expect_the_clean_training(r.folder);
+  std::printf("  3 hang-ups: training %.1f moves, %.1f after training, %d recoveries, %d episodes redone\n",
+              phase(r.folder, "training").at("mean_moves").get<double>(),
+              phase(r.folder, "evaluation").at("mean_moves").get<double>(), links.at("reconnects").get<int>(),
+              s.at("episodes_redone").get<int>());
 }
 
 // An outage longer than the window: the run gives up with a clear message and keeps what it finished.
@@ -235,7 +250,7 @@ TEST(FaultyLinks, an_outage_longer_than_the_window_fails_and_keeps_the_finished_
                            " --camera " + sim.camera() + " --reconnect-window 1";
   auto run = std::async(std::launch::async, [&args] { return wmaze(args, "run"); });
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
-  while (nlohmann::json::parse(sim.control("stat")).at("sips").get<std::int64_t>() < 300 &&
+  while (nlohmann::json::parse(sim.control("stat")).at("sips").get<std::int64_t>() < 3000 &&
          std::chrono::steady_clock::now() < deadline)
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   EXPECT_EQ(sim.control("hangup pioneer 4000"), "ok");

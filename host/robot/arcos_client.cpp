@@ -149,11 +149,17 @@ bool ArcosClient::halt(int max_sips) {
   for (int attempt = 0; attempt < tries; ++attempt) {
     if (attempt > 0) ++session_.stats().stop_retries;
     if (attempt > 1) session_.flush_device();
-    if (!vel(0.0) || !rvel(0.0)) return false;
-    const std::uint64_t until = state_.cycles + static_cast<std::uint64_t>(every);
+    const double speed0 = std::abs(state_.left_mps) + std::abs(state_.right_mps);
+    if (!set_speeds(0.0, 0.0)) return false;
+    const std::uint64_t sent_at = state_.cycles;
+    const std::uint64_t until = sent_at + static_cast<std::uint64_t>(every);
     while (state_.cycles < until) {
       if (!wait_sips(1)) return false;
       if (at_rest()) return true;
+      // Two SIPs on, a stop that landed shows in slower wheels: a lost one is sent again at once (every SIP
+      // more is motion the step did not command).
+      const double speed = std::abs(state_.left_mps) + std::abs(state_.right_mps);
+      if (state_.cycles >= sent_at + 2 && speed0 > 0.05 && speed > speed0 - 0.02) break;
     }
   }
   char why[160];
@@ -318,6 +324,9 @@ bool ArcosClient::vel2(double left_mps, double right_mps, protocol::Vel2Encoding
   std::array<std::uint8_t, protocol::kMaxFrameBytes> buf{};
   const std::size_t n = protocol::encode_vel2({units(left_mps), units(right_mps)}, encoding, buf);
   return sent(session_.send(std::span(buf.data(), n)));
+}
+bool ArcosClient::set_speeds(double speed_mps, double turn_rate_rps) {
+  return vel(speed_mps) && rvel(turn_rate_rps) && vel(speed_mps) && rvel(turn_rate_rps);
 }
 bool ArcosClient::stop() { return command(protocol::command::kStop); }
 bool ArcosClient::e_stop() { return command_int(protocol::command::kEStop, 1); }

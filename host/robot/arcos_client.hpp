@@ -100,6 +100,9 @@ class ArcosClient {
   bool rvel(double turn_rate_rps);
   bool vel2(double left_mps, double right_mps, protocol::Vel2Encoding encoding = protocol::Vel2Encoding::kAria);
   bool stop();
+  // VEL and RVEL, each sent twice: they set absolute setpoints, so a copy does no harm, and a line that loses one
+  // frame in 15 (1 % of bytes) loses both copies of one in 200.
+  bool set_speeds(double speed_mps, double turn_rate_rps);
   bool e_stop();
   bool enable(bool on);
   bool pulse();

@@ -57,7 +57,7 @@ void PioneerRobot::drive(double speed_mps, double turn_rate_rps) {
   next_check_ = arcos_->state().cycles + static_cast<std::uint64_t>(check_every_);
   checks_left_ = 3;  // a robot that never follows is not retried for ever
   commanded_ = {speed_mps, turn_rate_rps};
-  if (!arcos_->vel(speed_mps) || !arcos_->rvel(turn_rate_rps)) recover(Device::kPioneer);
+  if (!arcos_->set_speeds(speed_mps, turn_rate_rps)) recover(Device::kPioneer);
 }
 
 bool PioneerRobot::check_speeds() {
@@ -71,7 +71,7 @@ bool PioneerRobot::check_speeds() {
       std::abs(st.rot_vel_rps - commanded_.turn_rate_rps) <= options_.turn_tolerance_rps)
     return false;
   ++arcos_->session().stats().motion_retries;
-  if (!arcos_->vel(commanded_.speed_mps) || !arcos_->rvel(commanded_.turn_rate_rps)) recover(Device::kPioneer);
+  if (!arcos_->set_speeds(commanded_.speed_mps, commanded_.turn_rate_rps)) recover(Device::kPioneer);
   return true;
 }
 

@@ -13,7 +13,7 @@ if(TARGET wmaze_experiment AND TARGET wmaze_world AND TARGET wmaze_learn)
     plot.cpp
     cmd_plot.cpp)
   target_include_directories(wmaze_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/host ${PROJECT_SOURCE_DIR})
-  target_link_libraries(wmaze_app PUBLIC wmaze_experiment wmaze_learn wmaze_world CLI11::CLI11 nlohmann_json::nlohmann_json)
+  target_link_libraries(wmaze_app PUBLIC wmaze_experiment wmaze_learn wmaze_world wmaze::cli nlohmann_json::nlohmann_json)
   target_compile_definitions(wmaze_app PRIVATE WMAZE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   wmaze_warnings(wmaze_app)
   # The device-driving commands (run, sim-run, devices, bench sil) over host/robot and host/io.
@@ -29,7 +29,7 @@ if(TARGET wmaze_experiment AND TARGET wmaze_world AND TARGET wmaze_learn)
 endif()
 
 add_executable(wmaze main.cpp)
-target_link_libraries(wmaze PRIVATE CLI11::CLI11)
+target_link_libraries(wmaze PRIVATE wmaze::cli)
 if(TARGET wmaze_app)
   target_link_libraries(wmaze PRIVATE wmaze_app)
   target_compile_definitions(wmaze PRIVATE WMAZE_HAS_EXPERIMENT)
@@ -44,7 +44,7 @@ add_library(wmaze_app_vision STATIC
   cmd_render.cpp
   cmd_vision.cpp)
 target_include_directories(wmaze_app_vision PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/host ${PROJECT_SOURCE_DIR})
-target_link_libraries(wmaze_app_vision PUBLIC wmaze_render wmaze_vision wmaze_camera CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(wmaze_app_vision PUBLIC wmaze_render wmaze_vision wmaze_camera wmaze::cli nlohmann_json::nlohmann_json)
 target_compile_definitions(wmaze_app_vision PRIVATE WMAZE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 wmaze_warnings(wmaze_app_vision)
 target_link_libraries(wmaze PRIVATE wmaze_app_vision)

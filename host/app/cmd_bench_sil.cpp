@@ -8,6 +8,7 @@
 #include <memory>
 #include <vector>
 
+#include "cli/number_options.hpp"
 #include "device_run.hpp"
 #include "robot/arcos_client.hpp"
 #include "sil_commands.hpp"
@@ -116,8 +117,8 @@ void add_bench_command(CLI::App& app, std::function<int()>& run_fn) {
   bench->require_subcommand(1);
   auto args = std::make_shared<BenchArgs>();
   CLI::App* sil = bench->add_subcommand("sil", "Latency over wmaze-sim's pty at --speed 1; real-time factor of training at --speed max");
-  sil->add_option("--samples", args->samples, "Latency samples")->check(CLI::Range(1, 10000));
-  sil->add_option("--episodes", args->episodes, "Training episodes for the real-time factor")->check(CLI::Range(1, 100000));
+  sil->add_option("--samples", args->samples, "Latency samples")->check(cli::range(1, 10000));
+  sil->add_option("--episodes", args->episodes, "Training episodes for the real-time factor")->check(cli::range(1, 100000));
   sil->add_option("--seed", args->seed, "Experiment seed");
   sil->add_option("--sim-program", args->sim_program, "wmaze-sim to start (default: next to wmaze)");
   sil->add_option("--firmware", args->firmware, "Backend of wmaze-sim: host or qemu:lm3s6965 / qemu:stm32f1");

@@ -7,6 +7,7 @@
 #include <map>
 #include <memory>
 
+#include "cli/number_options.hpp"
 #include "commands.hpp"
 #include "lab_reproduce.hpp"
 #include "experiment/results.hpp"
@@ -324,15 +325,15 @@ void add_reproduce_command(CLI::App& app, std::function<int()>& run_fn) {
       ->required()
       ->check(CLI::IsMember(known));
   cmd->add_option("--trials", args->trials, "Trials per cell (default: as the thesis, 25; place-cells 8)")
-      ->check(CLI::Range(1, 100000));
+      ->check(cli::range(1, 100000));
   cmd->add_option("--scenario", args->base.scenario, "Scenario name or file")->capture_default_str();
   cmd->add_option("--seed", args->base.seed, "Experiment seed")->capture_default_str();
-  cmd->add_option("--threads", args->base.threads, "Threads (0: all cores)")->check(CLI::Range(0, 1024));
+  cmd->add_option("--threads", args->base.threads, "Threads (0: all cores)")->check(cli::range(0, 1024));
   cmd->add_option("--coding", args->base.coding, "AFV layout")
       ->check(CLI::IsMember({"state_conjunctive", "state_conjunctive_320", "chunk_conjunctive"}))
       ->capture_default_str();
-  cmd->add_option("--mu", args->base.mu, "Initial mean weight")->capture_default_str();
-  cmd->add_option("--som-epochs", args->base.som_epochs, "SOM training epochs")->check(CLI::Range(1, 10000));
+  cmd->add_option("--mu", args->base.mu, "Initial mean weight")->check(cli::range(bounds::kMu))->capture_default_str();
+  cmd->add_option("--som-epochs", args->base.som_epochs, "SOM training epochs")->check(cli::range(1, 10000));
   cmd->add_option("--cache-dir", args->base.cache_dir, "SOM cache folder (default: build/cache)");
   cmd->add_flag("--no-cache", args->base.no_cache, "Always train the SOMs");
   cmd->add_option("--out", args->out, "Run folder (default: runs/reproduce-ID-<UTC time>)");

@@ -4,6 +4,8 @@
 #include <iostream>
 #include <stdexcept>
 
+#include "cli/number_options.hpp"
+
 #ifdef WMAZE_HAS_VISION
 #include "vision_commands.hpp"
 #endif
@@ -40,6 +42,7 @@ int main(int argc, char** argv) {
   wmaze::app::add_render_command(app, run);
   wmaze::app::add_vision_command(app, run);
 #endif
+  wmaze::cli::check_numbers(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -72,7 +75,7 @@ int main(int argc, char** argv) {
     return 1;
   } catch (const wmaze::io::IoError& e) {
     std::cerr << "wmaze: " << e.what() << '\n';
-    return 1;
+    return 2;  // a device that cannot be opened or configured
   } catch (const std::runtime_error& e) {
     std::cerr << "wmaze: " << e.what() << '\n';
     return 1;

@@ -17,36 +17,38 @@
 
 namespace wmaze::app {
 
+using namespace bounds;
+
 void add_run_options(CLI::App& cmd, RunOptions& o) {
   cmd.add_option("--scenario", o.scenario, "Scenario name (scenarios/NAME.toml) or path to a .toml file")
       ->capture_default_str();
   cmd.add_option("--seed", o.seed, "Experiment seed (every random stream is split from it)")->capture_default_str();
   cmd.add_option("--som-size", o.som_size, "SOM width = height (nodes = size^2)")
-      ->check(CLI::Range(1, 64))
+      ->check(cli::range(kSomSize))
       ->capture_default_str();
-  cmd.add_option("--som-epochs", o.som_epochs, "SOM training epochs")->check(CLI::Range(1, 10000))->capture_default_str();
+  cmd.add_option("--som-epochs", o.som_epochs, "SOM training epochs")->check(cli::range(kSomEpochs))->capture_default_str();
   cmd.add_flag("--som-batch", o.som_batch, "Batch SOM training instead of online");
   cmd.add_option("--learner", o.learner, "wmtk (the thesis' WMtk critic) or naive_q (textbook Q(lambda))")
       ->check(CLI::IsMember({"wmtk", "naive_q"}))
       ->capture_default_str();
-  cmd.add_option("--epsilon", o.epsilon, "Exploration probability")->check(CLI::Range(0.0, 1.0))->capture_default_str();
-  cmd.add_option("--alpha", o.alpha, "Learning rate")->check(CLI::Range(0.0, 10.0))->capture_default_str();
+  cmd.add_option("--epsilon", o.epsilon, "Exploration probability")->check(cli::range(kProbability))->capture_default_str();
+  cmd.add_option("--alpha", o.alpha, "Learning rate")->check(cli::range(kAlpha))->capture_default_str();
   cmd.add_option("--lambda", o.lambda, "Temporal credit assignment (trace decay)")
-      ->check(CLI::Range(0.0, 1.0))
+      ->check(cli::range(kProbability))
       ->capture_default_str();
-  cmd.add_option("--gamma", o.gamma, "Discount")->check(CLI::Range(0.0, 1.0))->capture_default_str();
-  cmd.add_option("--mu", o.mu, "Initial mean weight")->capture_default_str();
+  cmd.add_option("--gamma", o.gamma, "Discount")->check(cli::range(kProbability))->capture_default_str();
+  cmd.add_option("--mu", o.mu, "Initial mean weight")->check(cli::range(kMu))->capture_default_str();
   cmd.add_option("--coding", o.coding, "AFV layout: state_conjunctive (390), state_conjunctive_320, chunk_conjunctive")
       ->check(CLI::IsMember({"state_conjunctive", "state_conjunctive_320", "chunk_conjunctive"}))
       ->capture_default_str();
   cmd.add_option("--reward", o.reward, "Goal reward: original (1 + (m-n)/10) or constant")
       ->check(CLI::IsMember({"original", "constant"}))
       ->capture_default_str();
-  cmd.add_option("--goal-reward", o.goal_reward, "Goal reward of the constant variant")->capture_default_str();
-  cmd.add_option("--trials", o.trials, "Trials (fresh weights each)")->check(CLI::Range(1, 1000000))->capture_default_str();
-  cmd.add_option("--training", o.training, "Training episodes per trial")->check(CLI::Range(0, 10000000))->capture_default_str();
+  cmd.add_option("--goal-reward", o.goal_reward, "Goal reward of the constant variant")->check(cli::range(kGoalReward))->capture_default_str();
+  cmd.add_option("--trials", o.trials, "Trials (fresh weights each)")->check(cli::range(kTrials))->capture_default_str();
+  cmd.add_option("--training", o.training, "Training episodes per trial")->check(cli::range(kTraining))->capture_default_str();
   cmd.add_option("--evaluation", o.evaluation, "Evaluation episodes per trial (learning and exploration off)")
-      ->check(CLI::Range(1, 10000000))
+      ->check(cli::range(kEvaluation))
       ->capture_default_str();
   cmd.add_flag("!--no-untrained", o.untrained, "Skip the evaluation with each trial's initial weights");
   cmd.add_option("--starts", o.starts,
@@ -55,58 +57,25 @@ void add_run_options(CLI::App& cmd, RunOptions& o) {
       ->check(CLI::IsMember({"balanced", "fixed", "random"}))
       ->capture_default_str();
   cmd.add_option("--random-starts", o.random_starts, "Size of each uniform random start set (--starts random)")
-      ->check(CLI::Range(1, 10000000))
+      ->check(cli::range(kRandomStarts))
       ->capture_default_str();
   cmd.add_option("--start-noise-m", o.start_noise_m, "Uniform noise on start x and y, +- metres")
-      ->check(CLI::Range(0.0, 10.0))
+      ->check(cli::range(kStartNoiseM))
       ->capture_default_str();
   cmd.add_option("--start-noise-deg", o.start_noise_deg, "Uniform noise on start headings, +- degrees")
-      ->check(CLI::Range(0.0, 180.0))
+      ->check(cli::range(kStartNoiseDeg))
       ->capture_default_str();
   cmd.add_flag("--place-cells", o.place_cells, "State = SOM node x nearest place cell");
-  cmd.add_option("--cells-x", o.cells_x, "Place cells across x")->check(CLI::Range(1, 100))->capture_default_str();
-  cmd.add_option("--cells-y", o.cells_y, "Place cells across y")->check(CLI::Range(1, 100))->capture_default_str();
+  cmd.add_option("--cells-x", o.cells_x, "Place cells across x")->check(cli::range(kCells))->capture_default_str();
+  cmd.add_option("--cells-y", o.cells_y, "Place cells across y")->check(cli::range(kCells))->capture_default_str();
   cmd.add_option("--threads", o.threads, "Threads for trials (0: all cores; results do not depend on it)")
-      ->check(CLI::Range(0, 1024))
+      ->check(cli::range(kThreads))
       ->capture_default_str();
   cmd.add_option("--cache-dir", o.cache_dir, "Where trained SOMs are cached (default: build/cache)");
   cmd.add_flag("--no-cache", o.no_cache, "Always train the SOM, write no cache");
 }
 
 namespace {
-
-double parse_double(const std::string& name, const std::string& v) {
-  std::size_t used = 0;
-  double d = 0.0;
-  try {
-    d = std::stod(v, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != v.size() || v.empty() || !std::isfinite(d)) {
-    throw std::invalid_argument(name + ": not a number: \"" + v + "\"");
-  }
-  return d;
-}
-
-int parse_int(const std::string& name, const std::string& v, int lo, int hi) {
-  const double d = parse_double(name, v);
-  if (d != std::floor(d) || d < lo || d > hi) {
-    throw std::invalid_argument(name + ": must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) +
-                                "], got \"" + v + "\"");
-  }
-  return static_cast<int>(d);
-}
-
-double in_range(const std::string& name, const std::string& v, double lo, double hi) {
-  const double d = parse_double(name, v);
-  if (d < lo || d > hi) {
-    std::ostringstream s;
-    s << name << ": must be in [" << lo << ", " << hi << "], got " << v;
-    throw std::invalid_argument(s.str());
-  }
-  return d;
-}
 
 std::string one_of(const std::string& name, const std::string& v, std::initializer_list<const char*> allowed) {
   for (const char* a : allowed) {
@@ -119,34 +88,38 @@ std::string one_of(const std::string& name, const std::string& v, std::initializ
 
 using Setter = std::function<void(RunOptions&, const std::string&, const std::string&)>;
 const std::map<std::string, Setter>& setters() {
+  const auto real = [](double RunOptions::*member, cli::Bounds b) -> Setter {
+    return [member, b](RunOptions& o, const std::string& n, const std::string& v) { o.*member = cli::real_in(n, v, b); };
+  };
+  const auto whole = [](int RunOptions::*member, cli::Bounds b) -> Setter {
+    return [member, b](RunOptions& o, const std::string& n, const std::string& v) {
+      o.*member = static_cast<int>(cli::whole_in(n, v, b));
+    };
+  };
   static const std::map<std::string, Setter> table = {
       {"scenario", [](RunOptions& o, const std::string&, const std::string& v) { o.scenario = v; }},
-      {"seed", [](RunOptions& o, const std::string& n, const std::string& v) {
-         o.seed = static_cast<std::uint64_t>(in_range(n, v, 0.0, 9.0e15));
-       }},
-      {"som-size", [](RunOptions& o, const std::string& n, const std::string& v) { o.som_size = parse_int(n, v, 1, 64); }},
-      {"som-epochs", [](RunOptions& o, const std::string& n, const std::string& v) { o.som_epochs = parse_int(n, v, 1, 10000); }},
+      {"seed", [](RunOptions& o, const std::string& n, const std::string& v) { o.seed = cli::natural(n, v); }},
+      {"som-size", whole(&RunOptions::som_size, kSomSize)},
+      {"som-epochs", whole(&RunOptions::som_epochs, kSomEpochs)},
       {"learner", [](RunOptions& o, const std::string& n, const std::string& v) { o.learner = one_of(n, v, {"wmtk", "naive_q"}); }},
-      {"epsilon", [](RunOptions& o, const std::string& n, const std::string& v) { o.epsilon = in_range(n, v, 0.0, 1.0); }},
-      {"alpha", [](RunOptions& o, const std::string& n, const std::string& v) { o.alpha = in_range(n, v, 0.0, 10.0); }},
-      {"lambda", [](RunOptions& o, const std::string& n, const std::string& v) { o.lambda = in_range(n, v, 0.0, 1.0); }},
-      {"gamma", [](RunOptions& o, const std::string& n, const std::string& v) { o.gamma = in_range(n, v, 0.0, 1.0); }},
-      {"cells-x", [](RunOptions& o, const std::string& n, const std::string& v) { o.cells_x = parse_int(n, v, 1, 100); }},
-      {"cells-y", [](RunOptions& o, const std::string& n, const std::string& v) { o.cells_y = parse_int(n, v, 1, 100); }},
-      {"random-starts", [](RunOptions& o, const std::string& n, const std::string& v) {
-         o.random_starts = parse_int(n, v, 1, 10000000);
-       }},
-      {"mu", [](RunOptions& o, const std::string& n, const std::string& v) { o.mu = parse_double(n, v); }},
+      {"epsilon", real(&RunOptions::epsilon, kProbability)},
+      {"alpha", real(&RunOptions::alpha, kAlpha)},
+      {"lambda", real(&RunOptions::lambda, kProbability)},
+      {"gamma", real(&RunOptions::gamma, kProbability)},
+      {"cells-x", whole(&RunOptions::cells_x, kCells)},
+      {"cells-y", whole(&RunOptions::cells_y, kCells)},
+      {"random-starts", whole(&RunOptions::random_starts, kRandomStarts)},
+      {"mu", real(&RunOptions::mu, kMu)},
       {"coding", [](RunOptions& o, const std::string& n, const std::string& v) {
          o.coding = one_of(n, v, {"state_conjunctive", "state_conjunctive_320", "chunk_conjunctive"});
        }},
       {"reward", [](RunOptions& o, const std::string& n, const std::string& v) { o.reward = one_of(n, v, {"original", "constant"}); }},
-      {"goal-reward", [](RunOptions& o, const std::string& n, const std::string& v) { o.goal_reward = parse_double(n, v); }},
-      {"training", [](RunOptions& o, const std::string& n, const std::string& v) { o.training = parse_int(n, v, 0, 10000000); }},
-      {"evaluation", [](RunOptions& o, const std::string& n, const std::string& v) { o.evaluation = parse_int(n, v, 1, 10000000); }},
+      {"goal-reward", real(&RunOptions::goal_reward, kGoalReward)},
+      {"training", whole(&RunOptions::training, kTraining)},
+      {"evaluation", whole(&RunOptions::evaluation, kEvaluation)},
       {"starts", [](RunOptions& o, const std::string& n, const std::string& v) { o.starts = one_of(n, v, {"balanced", "fixed", "random"}); }},
-      {"start-noise-m", [](RunOptions& o, const std::string& n, const std::string& v) { o.start_noise_m = in_range(n, v, 0.0, 10.0); }},
-      {"start-noise-deg", [](RunOptions& o, const std::string& n, const std::string& v) { o.start_noise_deg = in_range(n, v, 0.0, 180.0); }},
+      {"start-noise-m", real(&RunOptions::start_noise_m, kStartNoiseM)},
+      {"start-noise-deg", real(&RunOptions::start_noise_deg, kStartNoiseDeg)},
       {"place-cells", [](RunOptions& o, const std::string& n, const std::string& v) {
          o.place_cells = one_of(n, v, {"on", "off"}) == "on";
        }},

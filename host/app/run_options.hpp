@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "cli/number_options.hpp"
 #include "experiment/experiment.hpp"
 #include "experiment/results.hpp"
 #include "experiment/state_function.hpp"
@@ -51,6 +52,24 @@ struct RunOptions {
   std::string cache_dir;  // empty: <build>/cache next to the program
   bool no_cache = false;
 };
+
+// The range of each number parameter: the options, the sweep grid and reproduce all check against these.
+namespace bounds {
+inline constexpr cli::Bounds kSomSize{1, 64};
+inline constexpr cli::Bounds kSomEpochs{1, 10000};
+inline constexpr cli::Bounds kProbability{0.0, 1.0};  // epsilon, lambda, gamma
+inline constexpr cli::Bounds kAlpha{0.0, 10.0};
+inline constexpr cli::Bounds kMu{-100.0, 100.0};
+inline constexpr cli::Bounds kGoalReward{-1000.0, 1000.0};
+inline constexpr cli::Bounds kTrials{1, 1000000};
+inline constexpr cli::Bounds kTraining{0, 10000000};
+inline constexpr cli::Bounds kEvaluation{1, 10000000};
+inline constexpr cli::Bounds kRandomStarts{1, 10000000};
+inline constexpr cli::Bounds kStartNoiseM{0.0, 10.0};
+inline constexpr cli::Bounds kStartNoiseDeg{0.0, 180.0};
+inline constexpr cli::Bounds kCells{1, 100};
+inline constexpr cli::Bounds kThreads{0, 1024};
+}  // namespace bounds
 
 // Adds the options of RunOptions to a subcommand (all of them, or all but those a command fixes itself).
 void add_run_options(CLI::App& cmd, RunOptions& o);

@@ -8,6 +8,7 @@
 #include <iostream>
 #include <string>
 
+#include "cli/number_options.hpp"
 #include "sim/devices/qemu_backend.hpp"
 #include "sim/devices/qemu_board.hpp"
 #include "sim/devices/simulator.hpp"
@@ -44,18 +45,11 @@ void parse_fault(const std::string& spec, wmaze::sim::SimOptions& o) {
     const std::string kv = rest.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
     const auto eq = kv.find('=');
     if (eq == std::string::npos) throw CLI::ValidationError("--fault", spec + ": '" + kv + "' is not KEY=RATE");
-    const std::string k = kv.substr(0, eq);
-    double v = 0;
     try {
-      v = std::stod(kv.substr(eq + 1));
-    } catch (const std::exception&) {
-      throw CLI::ValidationError("--fault", spec + ": '" + kv + "' has no number");
+      wmaze::sim::set_fault(r, std::string_view(kv).substr(0, eq), std::string_view(kv).substr(eq + 1));
+    } catch (const std::invalid_argument& e) {
+      throw CLI::ValidationError("--fault " + spec, e.what());
     }
-    if (k == "drop") r.drop = v;
-    else if (k == "corrupt") r.corrupt = v;
-    else if (k == "delay") r.delay = v;
-    else if (k == "delay_ms") r.delay_ms = static_cast<std::uint32_t>(v);
-    else throw CLI::ValidationError("--fault", spec + ": unknown fault '" + k + "' (drop, corrupt, delay, delay_ms)");
     if (comma == std::string::npos) break;
     pos = comma + 1;
   }
@@ -87,16 +81,17 @@ int main(int argc, char** argv) {
   app.add_option("--speed", speed_text, "Virtual time: 1 (real time), N (x real time) or max (as fast as the clients read)");
   app.add_option("--scenario", scenario_name, "Scenario name (scenarios/NAME.toml) or file");
   app.add_option("--tcp", tcp_port, "Also serve the Pioneer on 127.0.0.1:PORT, as MobileSim does (off by default)")
-      ->check(CLI::Range(1, 65535));
+      ->check(wmaze::cli::range(1, 65535));
   app.add_option("--firmware", firmware,
                  "host: the firmware cores through the host port; qemu:lm3s6965 or qemu:stm32f1: the cross-compiled "
                  "images under qemu-system-arm (processor in the loop; --speed 1 or max)");
   app.add_option("--qemu", qemu_program, "qemu-system-arm to run (default: from PATH)");
   app.add_option("--image-dir", image_dir, "Directory with arcos-<board>.elf and ir-<board>.elf (default: the build tree's cross/<board>/images)");
   app.add_option("--fault", faults, "Faults from the start, e.g. pioneer:corrupt=0.01,drop=0.001,delay=0.001,delay_ms=50");
-  app.add_option("--slip", slip, "Relative std. dev. of encoder travel per ms (odometry slip)")->check(CLI::Range(0.0, 1.0));
-  app.add_option("--sonar-noise", sonar_noise, "Std. dev. of sonar ranges, metres")->check(CLI::Range(0.0, 1.0));
+  app.add_option("--slip", slip, "Relative std. dev. of encoder travel per ms (odometry slip)")->check(wmaze::cli::range(0.0, 1.0));
+  app.add_option("--sonar-noise", sonar_noise, "Std. dev. of sonar ranges, metres")->check(wmaze::cli::range(0.0, 1.0));
   app.add_option("--seed", seed, "Seed of the noise and fault streams");
+  wmaze::cli::check_numbers(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -109,9 +104,7 @@ int main(int argc, char** argv) {
     if (speed_text == "max") {
       o.speed = 0.0;
     } else {
-      std::size_t used = 0;
-      o.speed = std::stod(speed_text, &used);
-      if (used != speed_text.size() || !(o.speed > 0.0)) throw std::invalid_argument("speed");
+      if (!wmaze::cli::read_real(speed_text, o.speed).empty() || !(o.speed > 0.0)) throw std::invalid_argument("speed");
     }
   } catch (const std::exception&) {
     std::cerr << "wmaze-sim: --speed " << speed_text << ": want 1, a factor N > 0, or max\n";

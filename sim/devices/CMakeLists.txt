@@ -12,7 +12,7 @@ if(TARGET wmaze_firmware_host AND TARGET wmaze_world AND TARGET wmaze_render)
     qemu_backend.cpp)
   target_include_directories(wmaze_sim_devices PUBLIC ${PROJECT_SOURCE_DIR})
   target_link_libraries(wmaze_sim_devices
-    PUBLIC wmaze_firmware_host wmaze_world wmaze_render
+    PUBLIC wmaze_firmware_host wmaze_world wmaze_render wmaze::cli
     PRIVATE nlohmann_json::nlohmann_json util)
   wmaze_warnings(wmaze_sim_devices)
 endif()

@@ -2,8 +2,21 @@
 #include "sim/devices/device_uart.hpp"
 
 #include <array>
+#include <stdexcept>
+#include <string>
+
+#include "cli/numbers.hpp"
 
 namespace wmaze::sim {
+
+void set_fault(FaultRates& rates, std::string_view key, std::string_view value) {
+  constexpr cli::Bounds kRate{0.0, 1.0};
+  if (key == "drop") rates.drop = cli::real_in(key, value, kRate);
+  else if (key == "corrupt") rates.corrupt = cli::real_in(key, value, kRate);
+  else if (key == "delay") rates.delay = cli::real_in(key, value, kRate);
+  else if (key == "delay_ms") rates.delay_ms = static_cast<std::uint32_t>(cli::whole_in(key, value, {0, 60000}));
+  else throw std::invalid_argument("unknown fault '" + std::string(key) + "' (drop, corrupt, delay, delay_ms)");
+}
 
 std::size_t DeviceUart::mangle(std::span<std::uint8_t> bytes, std::mt19937_64& rng) {
   if (!rates_.any()) return bytes.size();

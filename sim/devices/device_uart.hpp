@@ -6,6 +6,7 @@
 #include <deque>
 #include <random>
 #include <span>
+#include <string_view>
 
 #include "firmware/hal/uart.hpp"
 
@@ -18,6 +19,10 @@ struct FaultRates {
   std::uint32_t delay_ms = 50;
   [[nodiscard]] bool any() const { return drop > 0.0 || corrupt > 0.0 || delay > 0.0; }
 };
+
+// Sets one fault from KEY=VALUE text, as --fault and the control socket give it: drop, corrupt and delay are
+// probabilities in [0, 1], delay_ms whole milliseconds up to 60000. Throws std::invalid_argument naming the key.
+void set_fault(FaultRates& rates, std::string_view key, std::string_view value);
 
 struct FaultCounters {
   std::uint64_t dropped = 0;

@@ -244,13 +244,7 @@ std::string Simulator::control(const std::string& line) {
       while (in >> kv) {
         const auto eq = kv.find('=');
         if (eq == std::string::npos) throw std::invalid_argument("want key=value, got '" + kv + "'");
-        const std::string k = kv.substr(0, eq);
-        const double v = std::stod(kv.substr(eq + 1));
-        if (k == "drop") r.drop = v;
-        else if (k == "corrupt") r.corrupt = v;
-        else if (k == "delay") r.delay = v;
-        else if (k == "delay_ms") r.delay_ms = static_cast<std::uint32_t>(v);
-        else throw std::invalid_argument("unknown fault '" + k + "' (drop, corrupt, delay, delay_ms)");
+        set_fault(r, std::string_view(kv).substr(0, eq), std::string_view(kv).substr(eq + 1));
       }
       set_faults(d, r);
       return "ok";

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "capture.hpp"
+#include "cli/number_options.hpp"
 #include "encode.hpp"
 #include "packet_json.hpp"
 #include "wmaze/protocol/protocol.hpp"
@@ -59,7 +60,11 @@ speed_t baud_constant(int baud) {
                                                 {57600, B57600},   {115200, B115200}, {230400, B230400},
                                                 {460800, B460800}, {921600, B921600}};
   const auto it = kBauds.find(baud);
-  if (it == kBauds.end()) throw UsageError("decode --baud: " + std::to_string(baud) + " is not a supported rate");
+  if (it == kBauds.end()) {
+    std::string rates;
+    for (const auto& [rate, constant] : kBauds) rates += " " + std::to_string(rate);
+    throw UsageError("decode --baud: " + std::to_string(baud) + " is not a supported baud rate (supported:" + rates + ")");
+  }
   return it->second;
 }
 
@@ -94,6 +99,7 @@ void pump(int fd, CaptureDecoder& decoder, int gap_ms, std::size_t max_events) {
   std::vector<std::uint8_t> buf(4096);
   for (;;) {
     pollfd p{fd, POLLIN, 0};
+    std::cout.flush();  // what is decoded shows before we wait, without a write per line
     const int ready = ::poll(&p, 1, decoder.idle() || gap_ms <= 0 ? -1 : gap_ms);
     if (ready < 0) {
       if (errno == EINTR) continue;
@@ -163,6 +169,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   decode->add_option("--gap-ms", gap_ms,
                      "stdin/device: a silence this long inside a frame reports it truncated (0: never)")
+      ->check(wmaze::cli::range(0, 3600000))
       ->capture_default_str();
   decode->add_option("--max-events", max_events, "stdin/device: stop after this many frames+spans (0: no limit)");
   decode->add_flag("--summary", summary, "Finish with a {\"summary\":...} line of the decoder's counters");
@@ -196,6 +203,7 @@ int main(int argc, char** argv) {
   layout->add_option("name", layout_name, "SIP, CONFIG, SYNC2, ENCODER, SIMSTAT, IRSTATUS, IRPLATFORM, IRCONFIG")
       ->required();
 
+  wmaze::cli::check_numbers(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -233,7 +241,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     const Direction direction = from == "robot" ? Direction::kRobot : from == "host" ? Direction::kHost : Direction::kAuto;
-    CaptureDecoder decoder(direction, [](const Json& j) { std::cout << j.dump() << '\n' << std::flush; });
+    CaptureDecoder decoder(direction, [](const Json& j) { std::cout << j.dump() << '\n'; });
     const bool from_stdin = hex_words.empty() || (hex_words.size() == 1 && hex_words[0] == "-");
     if (!device.empty()) {
       if (!hex_words.empty()) throw UsageError("decode: give either hex bytes or --device, not both");

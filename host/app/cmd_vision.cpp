@@ -10,9 +10,11 @@
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
 
+#include "cli/number_options.hpp"
 #include "io/camera_source.hpp"
 #include "io/dc1394_camera.hpp"
 #include "io/file_camera.hpp"
+#include "io/image_file.hpp"
 #include "io/function_camera.hpp"
 #include "io/sim_socket_camera.hpp"
 #include "io/stop_signal.hpp"
@@ -64,12 +66,6 @@ vision::VisionConfig config_for(const std::string& requested) {
   return shipped.empty() ? vision::default_vision_config() : vision::load_vision_config(shipped);
 }
 
-cv::Mat read_image(const std::string& path) {
-  if (!fs::exists(path)) throw VisionInputError(path + ": no such image");
-  cv::Mat img = cv::imread(path, cv::IMREAD_COLOR);
-  if (img.empty()) throw VisionInputError(path + ": not an image OpenCV can read");
-  return img;
-}
 
 std::string fixed(double v, int digits = 1) {
   std::ostringstream s;
@@ -220,7 +216,7 @@ int run_vision(const VisionOptions& o) {
   std::vector<vision::CameraCalibration> cals;
   std::vector<std::string> cal_names;
   for (std::size_t i = 0; i < o.images.size(); ++i) {
-    frames.push_back(read_image(o.images[i]));
+    frames.push_back(io::read_image(o.images[i]));
     std::string cal;
     if (!o.calibrations.empty()) {
       cal = o.calibrations.size() == 1 ? o.calibrations[0] : o.calibrations[i];
@@ -345,7 +341,7 @@ int run_calibrate(const CalibrateOptions& o) {
   if (!(o.square_mm > 0.0)) throw VisionInputError("--square-mm: must be positive");
   if (fs::exists(o.out)) throw VisionInputError("--out: " + o.out + " exists (nothing written)");
   std::vector<cv::Mat> images;
-  for (const std::string& p : o.images) images.push_back(read_image(p));
+  for (const std::string& p : o.images) images.push_back(io::read_image(p));
   const vision::CalibrationRun r = vision::calibrate_from_chessboards(images, {cols, rows, o.square_mm / 1000.0});
   for (int i : r.rejected) std::cout << o.images[static_cast<std::size_t>(i)] << ": no chessboard found, not used\n";
   vision::save_calibration(o.out, r.calibration);
@@ -364,10 +360,13 @@ int run_calibrate(const CalibrateOptions& o) {
 void add_vision_command(CLI::App& app, std::function<int()>& run) {
   auto o = std::make_shared<VisionOptions>();
   CLI::App* cmd = app.add_subcommand("vision", "Find the coloured panels in camera images: a table (or --json) and an overlay PNG per image");
-  cmd->add_option("images", o->images, "Images (PNG, JPEG...); with several, the perceptual vector concatenates them in this order");
+  cmd->add_option("images", o->images,
+                  "Images (PNG, JPEG...), 1 x 2 to 8192 x 8192 px (PNG and JPEG sizes are checked before decoding); with "
+                  "several, the perceptual vector concatenates them in this order");
   cmd->add_option("--calibration", o->calibrations,
                   "Calibration file(s) (OpenCV YAML/JSON): one for all images or one per image; default IMAGE.yml beside each image");
-  cmd->add_option("--fov", o->fov_deg, "Without a calibration: an ideal pinhole with this horizontal field of view (degrees)");
+  cmd->add_option("--fov", o->fov_deg, "Without a calibration: an ideal pinhole with this horizontal field of view (degrees)")
+      ->check(cli::range({0.0, 180.0, true, true}));
   cmd->add_option("--config", o->config,
                   "Vision config (TOML); default scenarios/vision/lab.toml (with --camera sim:..., the rendered scenario's "
                   "scenarios/vision/NAME.toml when there is one)");
@@ -378,7 +377,9 @@ void add_vision_command(CLI::App& app, std::function<int()>& run) {
   cmd->add_option("--camera", o->cameras,
                   "Camera source instead of IMAGEs (repeat for a pair): dc1394[:GUID|:INDEX], files:DIR, files:VIDEO, sim:local "
                   "(rendered in-process) or sim:PATH (wmaze-sim's camera socket; each repeat takes its next camera)");
-  cmd->add_option("--frames", o->frames, "With --camera: frames to process (Ctrl-C stops early)")->capture_default_str();
+  cmd->add_option("--frames", o->frames, "With --camera: frames to process (Ctrl-C stops early)")
+      ->check(cli::range(1, 100000000))
+      ->capture_default_str();
   cmd->add_option("--scenario", o->scenario, "With --camera sim:local: the scenario rendered")->capture_default_str();
   cmd->add_option("--pose", o->pose, "With --camera sim:local: pose X,Y,THETA (m, m, deg)")->capture_default_str();
   cmd->add_option("--seed", o->seed, "With --camera sim:local: lighting and noise seed")->capture_default_str();
@@ -391,7 +392,9 @@ void add_vision_command(CLI::App& app, std::function<int()>& run) {
   CLI::App* cal = cmd->add_subcommand("calibrate", "Calibrate a camera from chessboard images (cv::calibrateCamera): writes the calibration file");
   cal->add_option("images", c->images, "Chessboard images from the camera")->required();
   cal->add_option("--board", c->board, "Inner corners COLSxROWS")->capture_default_str();
-  cal->add_option("--square-mm", c->square_mm, "Side of a square in millimetres")->capture_default_str();
+  cal->add_option("--square-mm", c->square_mm, "Side of a square in millimetres")
+      ->check(cli::range({0.0, 10000.0, true, false}))
+      ->capture_default_str();
   cal->add_option("--out", c->out, "Calibration file to write (.yml or .json)")->required();
   cal->callback([c, &run] { run = [c] { return guarded([c] { return run_calibrate(*c); }); }; });
 

@@ -6,7 +6,9 @@
 #include <numbers>
 #include <sstream>
 
+#include "cli/numbers.hpp"
 #include "io/camera_source.hpp"
+#include "io/image_file.hpp"
 #include "vision/vision_config.hpp"
 
 namespace wmaze::app {
@@ -37,13 +39,11 @@ world::Pose parse_pose(const std::string& text) {
   std::stringstream in(text);
   std::string part;
   while (std::getline(in, part, ',')) {
-    try {
-      std::size_t used = 0;
-      v.push_back(std::stod(part, &used));
-      if (used != part.size()) throw std::invalid_argument(part);
-    } catch (const std::exception&) {
+    double x = 0.0;
+    if (!cli::read_real(part, x).empty()) {
       throw VisionInputError("--pose: \"" + text + "\" is not X,Y,THETA (metres, metres, degrees)");
     }
+    v.push_back(x);
   }
   if (v.size() != 3) throw VisionInputError("--pose: \"" + text + "\" is not X,Y,THETA (metres, metres, degrees)");
   return {v[0], v[1], v[2] * std::numbers::pi / 180.0};
@@ -106,9 +106,15 @@ int guarded(const std::function<int()>& body) {
     std::cerr << "wmaze: " << e.what() << '\n';
   } catch (const nlohmann::json::exception& e) {
     std::cerr << "wmaze: malformed truth file: " << e.what() << '\n';
+  } catch (const io::ImageError& e) {
+    std::cerr << "wmaze: " << e.what() << '\n';
   } catch (const io::CameraError& e) {
     std::cerr << "wmaze: " << e.what() << '\n';
     return 1;  // the device, not the command line
+  } catch (const cv::Exception& e) {
+    // OpenCV's own text names its source files; the function is the most a user can act on.
+    std::cerr << "wmaze: OpenCV could not process the input (in " << e.func << ")\n";
+    return 1;
   }
   return 2;
 }

@@ -5,6 +5,8 @@
 #include <cctype>
 #include <opencv2/imgcodecs.hpp>
 
+#include "io/image_file.hpp"
+
 namespace wmaze::io {
 
 namespace fs = std::filesystem;
@@ -31,8 +33,7 @@ bool FileCamera::do_grab(cv::Mat& bgr) {
   if (video_.isOpened()) return video_.read(bgr);
   if (next_ >= files_.size()) return false;
   const fs::path& f = files_[next_++];
-  bgr = cv::imread(f.string(), cv::IMREAD_COLOR);
-  if (bgr.empty()) throw CameraError(f.string() + ": not an image OpenCV can read");
+  bgr = read_image(f);
   return true;
 }
 

@@ -6,6 +6,8 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "io/image_file.hpp"
+
 namespace wmaze::vision {
 
 CameraCalibration ideal_calibration(cv::Size image_size, double fov_deg) {
@@ -22,7 +24,7 @@ CameraCalibration load_calibration(const std::filesystem::path& file) {
   try {
     if (!fs.open(name, cv::FileStorage::READ)) throw CalibrationError(name + ": cannot open the calibration file");
   } catch (const cv::Exception& e) {
-    throw CalibrationError(name + ": not an OpenCV FileStorage file (YAML/JSON/XML): " + e.msg);
+    throw CalibrationError(name + ": not an OpenCV FileStorage file (YAML/JSON/XML), or broken");
   }
   auto need = [&](const char* key) {
     cv::FileNode n = fs[key];
@@ -37,6 +39,9 @@ CameraCalibration load_calibration(const std::filesystem::path& file) {
       throw CalibrationError(name + ": image_width/image_height: must be positive integers");
     }
     c.image_size = cv::Size(static_cast<int>(w), static_cast<int>(h));
+    if (const std::string p = io::image_size_problem(c.image_size.width, c.image_size.height); !p.empty()) {
+      throw CalibrationError(name + ": image_width/image_height: " + p);
+    }
     cv::Mat k;
     need("camera_matrix") >> k;
     if (k.rows != 3 || k.cols != 3) throw CalibrationError(name + ": camera_matrix: must be a 3 x 3 matrix");
@@ -55,7 +60,7 @@ CameraCalibration load_calibration(const std::filesystem::path& file) {
     for (int i = 0; i < static_cast<int>(d.total()); ++i) c.distortion[i] = d.at<double>(0, i);
     if (cv::FileNode rms = fs["rms_px"]; !rms.empty()) c.rms_px = static_cast<double>(rms);
   } catch (const cv::Exception& e) {
-    throw CalibrationError(name + ": malformed calibration: " + e.msg);
+    throw CalibrationError(name + ": malformed calibration (a key of the wrong type or shape)");
   }
   return c;
 }

@@ -4,6 +4,7 @@
 
 #include "device_run.hpp"
 #include "io/camera_source.hpp"
+#include "io/image_file.hpp"
 #include "vision/vision_config.hpp"
 #include "vision_app.hpp"
 #include "experiment/results.hpp"
@@ -54,7 +55,11 @@ int run_devices(const RunArgs& a, const std::string& label) {
   } catch (const io::IoError& e) {
     bar.finish();
     std::cerr << "wmaze " << label << ": " << e.what() << '\n';
-    return 1;
+    return 2;  // a device that cannot be opened or configured
+  } catch (const io::ImageError& e) {  // a bad file in a files: camera
+    bar.finish();
+    std::cerr << "wmaze " << label << ": " << e.what() << '\n';
+    return 2;
   } catch (const io::CameraError& e) {
     bar.finish();
     std::cerr << "wmaze " << label << ": " << e.what() << '\n';

@@ -8,8 +8,10 @@
 #include <iostream>
 
 #include "camera_perception.hpp"
+#include "cli/number_options.hpp"
 #include "io/dc1394_camera.hpp"
 #include "io/file_camera.hpp"
+#include "io/serial_port.hpp"
 #include "io/sim_camera.hpp"
 #include "io/usb_devices.hpp"
 #include "report.hpp"
@@ -41,15 +43,20 @@ void add_device_options(CLI::App& cmd, DeviceOptions& d, bool with_paths) {
                "Perceive through the simulator's rendered camera images and the §3.4 panel pipeline instead of its "
                "blob-finder vector (dc1394/files cameras always go through it)");
   cmd.add_option("--vision-config", d.vision_config, "With --vision: the pipeline's settings (default scenarios/vision/SCENARIO.toml)");
-  cmd.add_option("--baud", d.baud, "Serial line rate of both devices")->default_val(9600);
+  cmd.add_option("--baud", d.baud, "Serial line rate of both devices")
+      ->default_val(9600)
+      ->check([](const std::string& v) {  // a whole number by now (cli::check_numbers)
+        const long long b = std::stoll(v);
+        return b > 0 && io::is_supported_baud(static_cast<unsigned>(b)) ? std::string() : io::unsupported_baud(v);
+      });
   cmd.add_flag("--radio-preamble", d.radio_preamble, "Write ARIA's radio-modem string WMS2\\r before the handshake");
   cmd.add_flag("--lab-timing", d.lab_timing, "Do not stop between actions (thesis §3.2.2.1)");
   cmd.add_option("--avoid-trigger", d.avoid_trigger_m, "Front-sonar reading (m) that starts obstacle avoidance")
-      ->default_val(0.8)->check(CLI::Range(0.1, 5.0));
+      ->default_val(0.8)->check(cli::range(0.1, 5.0));
   cmd.add_option("--accel", d.trans_accel_mm_s2, "Translational acceleration to set (mm/s^2, 0 = the robot's)")
-      ->default_val(2000)->check(CLI::Range(0, 2000));
+      ->default_val(2000)->check(cli::range(0, 2000));
   cmd.add_option("--rot-accel", d.rot_accel_deg_s2, "Rotational acceleration to set (deg/s^2, 0 = the robot's)")
-      ->default_val(300)->check(CLI::Range(0, 300));
+      ->default_val(300)->check(cli::range(0, 300));
   cmd.add_option("--position-fix", d.position_fix,
                  "Between episodes: sim (SIM_SET_POSE), wall (§3.3: 135 deg, wall, corner, sonar fix, drive to the "
                  "start; the robot starts at the scenario's first start) or none (placed by hand)")

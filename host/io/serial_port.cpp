@@ -1,6 +1,8 @@
 // io::SerialPort: Asio's serial_port puts the device in raw mode on open; we add the baud and 8N1 explicitly.
 #include "io/serial_port.hpp"
 
+#include <algorithm>
+
 #include <asio/connect.hpp>
 #include <asio/read.hpp>
 #include <asio/write.hpp>
@@ -8,6 +10,16 @@
 namespace wmaze::io {
 
 bool is_tcp_endpoint(const std::string& path) { return path.rfind("tcp:", 0) == 0; }
+
+bool is_supported_baud(unsigned baud) {
+  return std::find(kSupportedBauds.begin(), kSupportedBauds.end(), baud) != kSupportedBauds.end();
+}
+
+std::string unsupported_baud(const std::string& given) {
+  std::string rates;
+  for (unsigned b : kSupportedBauds) rates += " " + std::to_string(b);
+  return given + " is not a supported baud rate (supported:" + rates + ")";
+}
 
 void SerialPort::open(const std::string& path, unsigned baud) {
   close();
@@ -22,14 +34,16 @@ void SerialPort::open(const std::string& path, unsigned baud) {
     if (ec) throw IoError(path + ": cannot resolve: " + ec.message());
     asio::connect(socket_, endpoints, ec);
     if (ec) {
+      const std::string why = ec.message();  // before close() overwrites ec
       socket_.close(ec);
-      throw IoError(path + ": cannot connect: " + ec.message());
+      throw IoError(path + ": cannot connect: " + why);
     }
     socket_.set_option(asio::ip::tcp::no_delay(true), ec);
     path_ = path;
     last_error_.clear();
     return;
   }
+  if (!is_supported_baud(baud)) throw IoError(path + ": " + unsupported_baud(std::to_string(baud)));
   port_.open(path, ec);
   if (ec) throw IoError(path + ": cannot open serial device: " + ec.message());
   path_ = path;

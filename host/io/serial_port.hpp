@@ -20,6 +20,12 @@ namespace wmaze::io {
 // Whether a device name is a TCP endpoint, tcp:HOST:PORT.
 [[nodiscard]] bool is_tcp_endpoint(const std::string& path);
 
+// The line rates a serial device is opened at: the ones the ARCOS HOSTBAUD command and USB-serial adapters offer.
+inline constexpr std::array<unsigned, 5> kSupportedBauds{9600, 19200, 38400, 57600, 115200};
+[[nodiscard]] bool is_supported_baud(unsigned baud);
+// "12345 is not a supported baud rate (supported: 9600 ...)".
+[[nodiscard]] std::string unsupported_baud(const std::string& given);
+
 // A device that cannot be opened or configured; the message names the path and the reason.
 class IoError : public std::runtime_error {
  public:

@@ -22,16 +22,37 @@ std::uint32_t DecoderCounters::total_rejected_bytes() const noexcept {
   return sum;
 }
 
-// The body (ID and data) starts at start_ + 3: its pairs begin at that parity, so their sum is a difference
-// of two running sums, the one just before the body (start_ + 1) and the one of the last whole pair.
+// Keeps the candidate (or, hunting, the last byte, which the next pair needs) from its checkpoint block on.
+void FrameDecoder::make_room() noexcept {
+  const Index keep_from = state_ == State::kHunt ? static_cast<Index>(head_ - 1) : start_;
+  const auto shift = static_cast<Index>(keep_from - keep_from % kCheckpointEvery);
+  const Index kept = head_ - shift;
+  for (Index i = 0; i < kept; ++i) buffer_[i] = buffer_[shift + i];
+  for (Index i = 0; i * kCheckpointEvery < kept; ++i) checkpoints_[i] = checkpoints_[shift / kCheckpointEvery + i];
+  head_ = kept;
+  cursor_ = static_cast<Index>(cursor_ - shift);
+  start_ = static_cast<Index>(start_ - shift);
+  end_ = static_cast<Index>(end_ - shift);
+}
+
+std::uint16_t FrameDecoder::pair_sum_through(Index x) const noexcept {
+  const auto base = static_cast<Index>(x - x % kCheckpointEvery + x % 2);
+  std::uint16_t sum = checkpoints_[x / kCheckpointEvery][x % 2];
+  for (Index q = base + 2; q <= x; q = static_cast<Index>(q + 2)) {
+    sum = static_cast<std::uint16_t>(sum + ((buffer_[q] << 8) | buffer_[q + 1]));
+  }
+  return sum;
+}
+
+// The body (ID and data) starts at start_ + 3: its pairs begin at that parity, so their sum is the running
+// sum through its last whole pair less the one through start_ + 1.
 bool FrameDecoder::checksum_matches() const noexcept {
-  const Position body = start_ + static_cast<Position>(kHeaderBytes);
-  const Position length = end_ - body - static_cast<Position>(kChecksumBytes);
-  const Position pairs = length / 2;
-  const Position last_pair = body + 2 * pairs - 2;  // == start_ + 1 when there is none
-  auto sum = static_cast<std::uint16_t>(pair_sums_[last_pair % kWindow] - pair_sums_[(start_ + 1) % kWindow]);
-  if (length % 2 != 0) sum = static_cast<std::uint16_t>(sum ^ at(body + length - 1));
-  const auto received = static_cast<std::uint16_t>((at(end_ - 2) << 8) | at(end_ - 1));
+  const auto body = static_cast<Index>(start_ + kHeaderBytes);
+  const auto length = static_cast<Index>(end_ - body - kChecksumBytes);
+  const auto last_pair = static_cast<Index>(body + 2 * (length / 2) - 2);  // == start_ + 1 when there is none
+  auto sum = static_cast<std::uint16_t>(pair_sum_through(last_pair) - pair_sum_through(static_cast<Index>(start_ + 1)));
+  if (length % 2 != 0) sum = static_cast<std::uint16_t>(sum ^ buffer_[body + length - 1]);
+  const auto received = static_cast<std::uint16_t>((buffer_[end_ - 2] << 8) | buffer_[end_ - 1]);
   return sum == received;
 }
 
@@ -42,7 +63,7 @@ bool FrameDecoder::step(DecoderEvent& e) noexcept {
   switch (state_) {
     case State::kHunt:
       if (cursor_ == head_) return false;
-      if (at(cursor_) != kSync1) {
+      if (buffer_[cursor_] != kSync1) {
         ++garbage_;
         ++cursor_;
         return true;
@@ -54,7 +75,7 @@ bool FrameDecoder::step(DecoderEvent& e) noexcept {
       [[fallthrough]];
     case State::kExpectSync2:
       if (cursor_ == head_) return false;
-      if (at(cursor_++) != kSync2) {
+      if (buffer_[cursor_++] != kSync2) {
         e = reject(RejectCause::kBadHeader, cursor_);
         return true;
       }
@@ -62,17 +83,17 @@ bool FrameDecoder::step(DecoderEvent& e) noexcept {
       [[fallthrough]];
     case State::kCount: {
       if (cursor_ == head_) return false;
-      const std::uint8_t count = at(cursor_++);
+      const std::uint8_t count = buffer_[cursor_++];
       if (count < kMinCount || count > kMaxCount) {
         e = reject(RejectCause::kBadCount, cursor_);
         return true;
       }
-      end_ = start_ + static_cast<Position>(kHeaderBytes + count);
+      end_ = static_cast<Index>(start_ + kHeaderBytes + count);
       state_ = State::kWhole;
       [[fallthrough]];
     }
     case State::kWhole: {
-      if (head_ - start_ < end_ - start_) return false;
+      if (head_ < end_) return false;
       if (!checksum_matches()) {
         e = reject(RejectCause::kBadChecksum, end_);
         return true;
@@ -80,7 +101,7 @@ bool FrameDecoder::step(DecoderEvent& e) noexcept {
       const std::size_t length = end_ - start_;
       ++counters_.frames;
       counters_.frame_bytes += static_cast<std::uint32_t>(length);
-      e = {DecoderEvent::Kind::kFrame, RejectCause::kGarbage, length, std::span<const std::uint8_t>(from(start_), length)};
+      e = {DecoderEvent::Kind::kFrame, RejectCause::kGarbage, length, std::span<const std::uint8_t>(&buffer_[start_], length)};
       cursor_ = end_;
       state_ = State::kHunt;
       return true;
@@ -89,16 +110,16 @@ bool FrameDecoder::step(DecoderEvent& e) noexcept {
   return false;
 }
 
-DecoderEvent FrameDecoder::reject(RejectCause cause, Position extent_end) noexcept {
-  const Position extent = extent_end - start_;
-  Position keep = 1;
-  while (keep < extent && at(start_ + keep) != kSync1) ++keep;
+DecoderEvent FrameDecoder::reject(RejectCause cause, Index extent_end) noexcept {
+  Index keep = start_ + 1;
+  while (keep < extent_end && buffer_[keep] != kSync1) ++keep;
+  const std::size_t bytes = keep - start_;
   const auto c = static_cast<std::size_t>(cause);
   ++counters_.rejected_spans[c];
-  counters_.rejected_bytes[c] += keep;
-  cursor_ = start_ + keep;
+  counters_.rejected_bytes[c] += static_cast<std::uint32_t>(bytes);
+  cursor_ = keep;
   state_ = State::kHunt;
-  return {DecoderEvent::Kind::kRejected, cause, keep, std::span<const std::uint8_t>(from(start_), keep)};
+  return {DecoderEvent::Kind::kRejected, cause, bytes, std::span<const std::uint8_t>(&buffer_[start_], bytes)};
 }
 
 DecoderEvent FrameDecoder::end_garbage() noexcept {

@@ -49,10 +49,11 @@ struct DecoderEvent {
 
 // Hunt FA, FB, count, then wait for the whole frame and check its checksum. After a rejected frame it
 // resumes at the next FA inside the rejected bytes, so a good frame starting inside a bad one is never lost.
-// The bytes since the candidate's FA stay in a window, and running sums of byte pairs make each candidate's
-// checksum two lookups: a rescan costs one step per candidate FA, not one per byte after it, so the worst
-// case (FA FB CC repeated) is linear in the input. No heap, no time: call finish() at the end of the input
-// or after an inter-byte timeout.
+// The bytes since the candidate's FA stay in a buffer, with running sums of byte pairs checkpointed every 8
+// bytes, so each candidate's checksum takes a few additions whatever its length: a rescan costs one step per
+// candidate FA, not one per byte after it, and the worst case (FA FB CC repeated) is linear in the input.
+// It needs no more memory than the rescanning decoder did (the IR board has 2 KB of RAM for two of them).
+// No heap, no time: call finish() at the end of the input or after an inter-byte timeout.
 class FrameDecoder {
  public:
   // Feeds one byte; `on_event(const DecoderEvent&)` is called for each frame or span it completes.
@@ -65,7 +66,7 @@ class FrameDecoder {
       ++cursor_;
       return;
     }
-    if (state_ == State::kWhole && head_ - start_ < end_ - start_) return;
+    if (state_ == State::kWhole && head_ < end_) return;
     DecoderEvent e;
     while (step(e)) emit(e, on_event);
   }
@@ -92,30 +93,34 @@ class FrameDecoder {
 
  private:
   enum class State : std::uint8_t { kHunt, kExpectSync2, kCount, kWhole };
-  // Positions count input bytes and wrap; only differences and positions modulo kWindow are used.
-  using Position = std::uint32_t;
-  static constexpr Position kWindow = 256;
-  static_assert(kWindow >= kMaxFrameBytes && (kWindow & (kWindow - 1)) == 0);
+  // Indices into buffer_; moved down together when it fills (by a multiple of 8, so parities and the
+  // checkpoints keep their places).
+  using Index = std::uint16_t;
+  static constexpr Index kBuffer = 256;
+  static constexpr Index kCheckpointEvery = 8;
+  static_assert(kBuffer >= kMaxFrameBytes + 2 * kCheckpointEvery && kBuffer % kCheckpointEvery == 0);
 
-  // Stores the byte and the pair sum it completes.
+  // Stores the byte and the pair sum it completes, making room first when the buffer is full.
   void push(std::uint8_t byte) noexcept {
-    const Position p = head_++;
-    window_[p % kWindow] = byte;
-    window_[p % kWindow + kWindow] = byte;
-    const Position q = p - 1;  // the pair (b[q], b[p]); at the very first byte it sums with the window's zero
+    if (head_ == kBuffer) make_room();
+    const Index p = head_++;
+    buffer_[p] = byte;
+    if (p == 0) return;  // the very first byte (later the buffer always keeps one before head_)
+    const Index q = p - 1;
     std::uint16_t& sum = running_sum_[q % 2];
-    sum = static_cast<std::uint16_t>(sum + ((at(q) << 8) | byte));
-    pair_sums_[q % kWindow] = sum;
+    sum = static_cast<std::uint16_t>(sum + ((buffer_[q] << 8) | byte));
+    if (q % kCheckpointEvery < 2) checkpoints_[q / kCheckpointEvery][q % 2] = sum;
   }
+  void make_room() noexcept;
   // Examines the byte at cursor_ (or, waiting for a whole frame, its end); false when it needs more input.
   // `e` is the event completed (kind kNone if none).
   bool step(DecoderEvent& e) noexcept;
   // Rejects the candidate [start_, extent_end) up to its next FA, where hunting resumes.
-  DecoderEvent reject(RejectCause cause, Position extent_end) noexcept;
+  DecoderEvent reject(RejectCause cause, Index extent_end) noexcept;
   DecoderEvent end_garbage() noexcept;
+  // The sum (mod 2^16) of the pairs (b[q] << 8 | b[q + 1]) for q <= x, q = x mod 2, since the first byte.
+  std::uint16_t pair_sum_through(Index x) const noexcept;
   bool checksum_matches() const noexcept;
-  std::uint8_t at(Position p) const noexcept { return window_[p % kWindow]; }
-  const std::uint8_t* from(Position p) const noexcept { return &window_[p % kWindow]; }
 
   template <typename OnEvent>
   static void emit(const DecoderEvent& e, OnEvent& on_event) {
@@ -123,15 +128,14 @@ class FrameDecoder {
   }
 
   State state_ = State::kHunt;
-  // Every byte is stored twice, at p and p + kWindow, so any kWindow bytes read as one contiguous span.
-  std::array<std::uint8_t, 2 * kWindow> window_{};
-  // pair_sums_[p]: sum (mod 2^16) of the big-endian pairs (b[q] << 8 | b[q + 1]) for q <= p, q = p mod 2.
-  std::array<std::uint16_t, kWindow> pair_sums_{};
+  std::array<std::uint8_t, kBuffer> buffer_{};
+  // checkpoints_[i][r]: pair_sum_through(8 i + r), r = 0, 1.
+  std::array<std::array<std::uint16_t, 2>, kBuffer / kCheckpointEvery> checkpoints_{};
   std::array<std::uint16_t, 2> running_sum_{};  // the latest pair sum of each parity
-  Position head_ = 0;    // bytes fed
-  Position cursor_ = 0;  // the next byte to examine
-  Position start_ = 0;   // the candidate's FA
-  Position end_ = 0;     // one past the candidate's checksum, once the count is known
+  Index head_ = 0;    // bytes in the buffer
+  Index cursor_ = 0;  // the next byte to examine
+  Index start_ = 0;   // the candidate's FA
+  Index end_ = 0;     // one past the candidate's checksum, once the count is known
   std::uint32_t garbage_ = 0;  // garbage bytes not yet reported
   DecoderCounters counters_;
 };

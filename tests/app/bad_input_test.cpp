@@ -122,11 +122,11 @@ TEST(BadInput, negative_numbers_are_refused_for_unsigned_options_not_wrapped) {
   EXPECT_TRUE(says(huge, "does not fit")) << huge.output;
 }
 
-TEST(BadInput, whole_number_options_refuse_fractions_and_read_010_as_ten) {
+TEST(BadInput, whole_number_options_refuse_fractions_and_read_0100_as_a_hundred) {
   const Ran r = wmaze("train --trials 1.5");
   EXPECT_EQ(r.code, 2);
   EXPECT_TRUE(says(r, "--trials: \"1.5\" is not a whole number")) << r.output;
-  // 010 is ten, not octal eight: over the --som-size limit of 64 only in decimal would 0100 fail too.
+  // 0100 is a hundred, over --som-size's 64; CLI11 alone reads it as octal 64 and takes it.
   const Ran octal = wmaze("train --som-size 0100");
   EXPECT_EQ(octal.code, 2);
   EXPECT_TRUE(says(octal, "--som-size: must be in [1, 64], got 100")) << octal.output;

@@ -4,6 +4,7 @@
 
 #include "device_run.hpp"
 #include "io/camera_source.hpp"
+#include "io/image_file.hpp"
 #include "vision/vision_config.hpp"
 #include "vision_app.hpp"
 #include "experiment/results.hpp"
@@ -53,10 +54,11 @@ int run_devices(const RunArgs& a, const std::string& label) {
   DeviceRunResult r;
   DeviceRunResult finished;  // what a run that gave up had done
   // A device or link that failed once the run was under way: the finished episodes go to the folder, marked partial.
-  const auto failed = [&](const std::exception& e) {
+  // Before any episode finished, `code` says why (2: a device that cannot be opened, bad input); after, 1.
+  const auto failed = [&](const std::exception& e, int code = 1) {
     bar.finish();
     std::cerr << "wmaze " << label << ": " << e.what() << '\n';
-    if (finished.fault.empty()) return 1;
+    if (finished.fault.empty()) return code;
     experiment::write_run_folder(folder, finished.run.config, finished.run.result, extra(finished), device_summary(finished));
     std::cerr << "wmaze " << label << ": the run is not valid; " << finished.run.result.episodes.size()
               << " finished episodes in " << folder.string() << " (summary.json: status partial)\n";
@@ -69,7 +71,9 @@ int run_devices(const RunArgs& a, const std::string& label) {
   } catch (const robot::LinkError& e) {
     return failed(e);
   } catch (const io::IoError& e) {
-    return failed(e);
+    return failed(e, 2);  // a device that cannot be opened or configured
+  } catch (const io::ImageError& e) {  // a bad file in a files: camera
+    return failed(e, 2);
   } catch (const io::CameraError& e) {
     return failed(e);
   } catch (const experiment::EpisodeFault& e) {

@@ -143,6 +143,10 @@ void expect_the_clean_training(const fs::path& folder) {
   const double mean = clean.at("mean_moves").get<double>();
   const double half = std::sqrt(2.0) * 0.5 * (clean.at("ci95").at(1).get<double>() - clean.at("ci95").at(0).get<double>());
   EXPECT_NEAR(moves, mean, half) << folder;
+  // A robot whose commands never took (motors not enabled) finds nothing in 20 episodes; the clean one does.
+  if (clean.at("not_found").get<int>() < clean.at("episodes").get<int>()) {
+    EXPECT_LT(training.at("not_found").get<int>(), training.at("episodes").get<int>()) << folder;
+  }
 }
 
 // Either a clear failure (exit 1, a message naming the device, the folder if any marked partial) or a result that

@@ -17,25 +17,16 @@
 #include <string>
 #include <vector>
 
+#include "run_command.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Ran {
-  int code = -1;
-  std::string output;
-};
+using wmaze::test::Ran;
 
 Ran run(const std::string& program, const std::string& args) {
-  const std::string cmd = program + " " + args + " 2>&1 </dev/null";
-  Ran r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (p == nullptr) return r;
-  char buf[4096];
-  while (std::fgets(buf, sizeof buf, p) != nullptr) r.output += buf;
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
+  return wmaze::test::run_command(program + " " + args + " 2>&1 </dev/null");
 }
 
 Ran wmaze(const std::string& args) { return run(WMAZE_PROGRAM, args); }

@@ -8,26 +8,15 @@
 #include <sstream>
 #include <string>
 
+#include "run_command.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Ran {
-  int code = -1;
-  std::string output;
-};
+using wmaze::test::Ran;
 
-Ran run(const std::string& args) {
-  const std::string cmd = std::string(WMAZE_PROGRAM) + " " + args + " 2>&1";
-  Ran r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (p == nullptr) return r;
-  char buf[4096];
-  while (std::fgets(buf, sizeof buf, p) != nullptr) r.output += buf;
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+Ran run(const std::string& args) { return wmaze::test::run_command(std::string(WMAZE_PROGRAM) + " " + args + " 2>&1"); }
 
 fs::path scratch(const std::string& name) {
   const fs::path d = fs::temp_directory_path() / ("wmaze-app-test-" + std::to_string(getpid()) + "-" + name);

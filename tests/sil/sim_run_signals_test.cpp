@@ -15,20 +15,15 @@
 #include <thread>
 #include <vector>
 
+#include "process_state.hpp"
+
 namespace wmaze {
 namespace {
 
 namespace fs = std::filesystem;
 using std::chrono::milliseconds;
 
-bool process_running(pid_t pid) {
-  std::ifstream status("/proc/" + std::to_string(pid) + "/status");
-  std::string line;
-  while (std::getline(status, line)) {
-    if (line.rfind("State:", 0) == 0) return line.find('Z') == std::string::npos;  // a zombie has exited
-  }
-  return false;  // gone
-}
+using wmaze::test::process_running;
 
 pid_t parent_of(pid_t pid) {
   std::ifstream status("/proc/" + std::to_string(pid) + "/status");

@@ -25,6 +25,7 @@
 #include "robot/arcos_client.hpp"
 #include "robot/ir_client.hpp"
 #include "run_options.hpp"
+#include "process_state.hpp"
 #include "sim_process.hpp"
 #include "wmaze/protocol/commands.hpp"
 #include "wmaze/protocol/config_packet.hpp"
@@ -534,14 +535,7 @@ TEST_P(SimFaults, sim_run_starts_the_simulator_trains_through_the_ptys_and_stops
 
 // --- the QEMU backend's processes and errors ---
 
-bool process_running(pid_t pid) {
-  std::ifstream status("/proc/" + std::to_string(pid) + "/status");
-  std::string line;
-  while (std::getline(status, line)) {
-    if (line.rfind("State:", 0) == 0) return line.find('Z') == std::string::npos;  // a zombie has exited
-  }
-  return false;  // gone
-}
+using wmaze::test::process_running;
 
 TEST(SimQemu, the_qemu_boards_die_with_the_simulator_on_sigterm_and_on_sigkill) {
   // SIGTERM: wmaze-sim kills and reaps its two QEMUs; SIGKILL: their PR_SET_PDEATHSIG takes them down.

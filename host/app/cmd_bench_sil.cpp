@@ -82,8 +82,13 @@ int bench_sil(const BenchArgs& a) {
   o.untrained = false;
   const LoadedScenario scenario = load_named_scenario(o.scenario);
   const Prepared p = prepare(o, scenario);
-  SimProcess sim(sim_program(a.sim_program), {"--speed", "max", "--firmware", a.firmware});
+  // As sim-run runs it: host firmware in lockstep with this host (QEMU boards pace themselves).
+  const bool lockstep = a.firmware == "host";
+  std::vector<std::string> args{"--speed", "max", "--firmware", a.firmware};
+  if (lockstep) args.emplace_back("--lockstep");
+  SimProcess sim(sim_program(a.sim_program), args);
   DeviceOptions d;
+  if (lockstep) d.sim_clock = sim.control_socket();
   d.pioneer = sim.pioneer();
   d.ir = sim.ir();
   d.camera = sim.camera();
@@ -96,7 +101,7 @@ int bench_sil(const BenchArgs& a) {
                             {"command_to_sip_ms", {{"median", percentile(l.to_sip_ms, 0.5)}, {"p99", percentile(l.to_sip_ms, 0.99)}}},
                             {"command_to_reply_ms", {{"median", percentile(l.to_reply_ms, 0.5)}, {"p99", percentile(l.to_reply_ms, 0.99)}}}}},
         {"training_speed_max", {{"episodes", o.training + o.evaluation}, {"steps", r.steps}, {"robot_s", r.robot_s},
-                                {"wall_s", r.wall_s}, {"real_time_factor", rtf}}}};
+                                {"wall_s", r.wall_s}, {"real_time_factor", rtf}, {"lockstep", lockstep}}}};
     std::cout << j.dump(2) << '\n';
     return 0;
   }
@@ -105,8 +110,9 @@ int bench_sil(const BenchArgs& a) {
               percentile(l.to_sip_ms, 0.5), percentile(l.to_sip_ms, 0.99));
   std::printf("                          CONFIG -> 0x20 reply:           median %.2f ms, p99 %.2f ms\n",
               percentile(l.to_reply_ms, 0.5), percentile(l.to_reply_ms, 0.99));
-  std::printf("  --speed max, training %d + evaluation %d episodes: %llu steps, %.0f s robot time in %.2f s wall = %.0fx real time\n",
-              o.training, o.evaluation, static_cast<unsigned long long>(r.steps), r.robot_s, r.wall_s, rtf);
+  std::printf("  --speed max%s, training %d + evaluation %d episodes: %llu steps, %.0f s robot time in %.2f s wall = %.0fx real time\n",
+              lockstep ? " --lockstep" : "", o.training, o.evaluation, static_cast<unsigned long long>(r.steps), r.robot_s,
+              r.wall_s, rtf);
   return 0;
 }
 

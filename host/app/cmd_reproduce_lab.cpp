@@ -69,8 +69,10 @@ RunResult run_rendered(const RunOptions& o, const Prepared& p, bool single_corne
 DeviceRunResult run_over_sil(const RunOptions& o, const Prepared& p, bool single_corner, const experiment::ProgressFn& progress) {
   Prepared q = p;
   if (single_corner) q.scenario.scenario.starts.resize(1);
-  SimProcess sim(sim_program(), {"--speed", "max", "--scenario", p.scenario.path.string(), "--seed", std::to_string(o.seed)});
+  SimProcess sim(sim_program(),
+                 {"--speed", "max", "--lockstep", "--scenario", p.scenario.path.string(), "--seed", std::to_string(o.seed)});
   DeviceOptions d;
+  d.sim_clock = sim.control_socket();  // one seed, one run
   d.pioneer = sim.pioneer();
   d.ir = sim.ir();
   d.camera = sim.camera();

@@ -29,6 +29,7 @@ struct RunArgs {
   std::string sim_program;
   std::string firmware = "host";
   std::vector<std::string> sim_args;
+  bool no_lockstep = false;
 };
 
 int run_devices(const RunArgs& a, const std::string& label) {
@@ -97,8 +98,12 @@ int run_devices(const RunArgs& a, const std::string& label) {
 
 int sim_run(RunArgs a) {
   std::vector<std::string> args{"--speed", a.speed, "--scenario", a.run.scenario, "--firmware", a.firmware};
+  // At --speed max the simulator's clock keeps step with this host, so one seed gives one run.
+  const bool lockstep = a.speed == "max" && a.firmware == "host" && !a.no_lockstep;
+  if (lockstep) args.emplace_back("--lockstep");
   args.insert(args.end(), a.sim_args.begin(), a.sim_args.end());
   SimProcess sim(sim_program(a.sim_program), args);
+  if (lockstep) a.devices.sim_clock = sim.control_socket();
   a.devices.pioneer = sim.pioneer();
   a.devices.ir = sim.ir();
   a.devices.camera = sim.camera();
@@ -133,6 +138,9 @@ void add_sim_run_command(CLI::App& app, std::function<int()>& run_fn) {
                   "Firmware under the simulator: host (the cores through the host port) or qemu:lm3s6965 / qemu:stm32f1 "
                   "(the cross images under qemu-system-arm)")
       ->default_val("host");
+  cmd->add_flag("--no-lockstep", args->no_lockstep,
+                "At --speed max, pace wmaze-sim by what its ptys show (as for any client) instead of by this host's "
+                "reports: faster to start, but the numbers then depend on scheduling");
   cmd->add_option("--sim-program", args->sim_program, "wmaze-sim to start (default: next to wmaze)");
   cmd->add_option("--sim-arg", args->sim_args, "Extra argument for wmaze-sim (repeatable), e.g. --sim-arg=--fault --sim-arg=pioneer:corrupt=0.01");
   cmd->add_option("--out", args->out, "Run folder (default: runs/sim-run-<UTC time>)");

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <optional>
 
 #include "camera_perception.hpp"
 #include "cli/number_options.hpp"
@@ -14,6 +15,7 @@
 #include "io/serial_port.hpp"
 #include "io/sim_camera.hpp"
 #include "io/usb_devices.hpp"
+#include "robot/sim_clock.hpp"
 #include "report.hpp"
 #include "robot/pioneer_robot.hpp"
 #include "sim/world/kinematics.hpp"
@@ -186,6 +188,9 @@ DeviceRunResult run_on_devices(const RunOptions& o, const Prepared& p, const Dev
   robot::ArcosClient arcos(io, ao);
   robot::IrClient ir(io, iro);
   io::SimCamera camera(io);
+  // Before the first byte goes out: the simulator's clock does not move until the first report.
+  std::optional<robot::SimClock> clock;
+  if (!d.sim_clock.empty()) clock.emplace(io, d.sim_clock, arcos.session(), ir.session());
   if (!pipeline && d.vision) {
     pipeline = sim_socket_perception(d.camera, vision_config_for(d.vision_config, s.name), s.name, s.perception_size());
   } else if (!pipeline) {
@@ -286,13 +291,14 @@ nlohmann::json link_json(const robot::LinkStats& l) {
                           {"sonar", l.sonar_retries},
                           {"pose", l.pose_retries},
                           {"stop", l.stop_retries},
-                          {"motion", l.motion_retries}}},
+                          {"motion", l.motion_retries},
+                          {"limits", l.limit_retries}}},
                         {"flushes", l.flushes}};
 }
 
 std::uint64_t retries(const robot::LinkStats& l) {
   return l.open_retries + l.config_retries + l.enable_retries + l.sonar_retries + l.pose_retries + l.stop_retries +
-         l.motion_retries;
+         l.motion_retries + l.limit_retries;
 }
 
 }  // namespace

@@ -29,6 +29,7 @@ struct DeviceOptions {
   std::string position_fix = "sim";  // sim (SIM_SET_POSE) | none | wall (§3.3 on sonar and odometry)
   double reconnect_window_s = 10.0;  // how long to keep reconnecting after a lost link (wall clock)
   int episode_redos = 3;             // how often a faulty episode is run again before the run gives up
+  std::string sim_clock;  // wmaze-sim's control socket: keep step with its --lockstep clock (empty: no clock)
 };
 void add_device_options(CLI::App& cmd, DeviceOptions& d, bool with_paths);
 

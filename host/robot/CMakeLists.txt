@@ -5,7 +5,8 @@ add_library(wmaze_robot STATIC
   ir_client.cpp
   behaviours.cpp
   pioneer_robot.cpp
-  position_fix.cpp)
+  position_fix.cpp
+  sim_clock.cpp)
 add_library(wmaze::robot ALIAS wmaze_robot)
 target_include_directories(wmaze_robot PUBLIC ${PROJECT_SOURCE_DIR}/host)
 target_link_libraries(wmaze_robot PUBLIC wmaze::io wmaze::protocol wmaze::experiment Eigen3::Eigen)

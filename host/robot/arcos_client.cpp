@@ -63,9 +63,24 @@ bool ArcosClient::request_config() {
     if (attempt > 0) ++session_.stats().config_retries;
     if (attempt > 1) session_.flush_device();
     session_.send_int(protocol::command::kConfig, 1);
-    session_.run_until([this] { return config_.has_value(); }, std::chrono::milliseconds(200));
+    // Two SIP cycles (ARIA's 200 ms), counted in SIPs so that the wait is robot time, not the host's scheduling.
+    const std::uint64_t sips = state_.sips;
+    session_.run_until([&] { return config_.has_value() || state_.sips >= sips + 2 || session_.lost(); },
+                       options_.sip_timeout / 4);
   }
   return config_.has_value();
+}
+
+void ArcosClient::send_accelerations() {
+  // SETA/SETRA with a negative value set the deceleration (ARCOS).
+  if (options_.trans_accel_mm_s2 > 0) {
+    session_.send_int(protocol::command::kSetA, options_.trans_accel_mm_s2);
+    session_.send_int(protocol::command::kSetA, -options_.trans_accel_mm_s2);
+  }
+  if (options_.rot_accel_deg_s2 > 0) {
+    session_.send_int(protocol::command::kSetRa, options_.rot_accel_deg_s2);
+    session_.send_int(protocol::command::kSetRa, -options_.rot_accel_deg_s2);
+  }
 }
 
 bool ArcosClient::accelerations_set() const {
@@ -96,14 +111,7 @@ void ArcosClient::open_session() {
   }
   // The accelerations, then CONFIG: its reply gives the SIP cycle and shows the accelerations took.
   for (int attempt = 0;; ++attempt) {
-    if (options_.trans_accel_mm_s2 > 0) {
-      session_.send_int(protocol::command::kSetA, options_.trans_accel_mm_s2);
-      session_.send_int(protocol::command::kSetA, -options_.trans_accel_mm_s2);
-    }
-    if (options_.rot_accel_deg_s2 > 0) {
-      session_.send_int(protocol::command::kSetRa, options_.rot_accel_deg_s2);
-      session_.send_int(protocol::command::kSetRa, -options_.rot_accel_deg_s2);
-    }
+    send_accelerations();
     if (!request_config()) {
       if (session_.lost()) throw error("link lost waiting for CONFIG");
       throw error("no CONFIG reply to CONFIG in " + std::to_string(options_.config_timeout.count()) + " ms");
@@ -115,6 +123,7 @@ void ArcosClient::open_session() {
     ++session_.stats().config_retries;
   }
   if (config_->sip_cycle > 0) options_.sip_cycle_s = static_cast<double>(config_->sip_cycle) / 1000.0;
+  if (!limits_) limits_ = Limits{config_->trans_vel_max, config_->rot_vel_max};
   last_command_sip_ = state_.sips;
   if (options_.enable_sonar) {
     // The SIP's sonar bits (ARCOS: bits 1-4, the arrays firing) or fresh readings show the ring is on.
@@ -199,6 +208,26 @@ bool ArcosClient::place(double x_m, double y_m, double heading_rad) {
                 static_cast<double>(last->true_x) / 1000.0, static_cast<double>(last->true_y) / 1000.0,
                 static_cast<double>(last->true_th), options_.command_tries, x_m, y_m, heading_rad / kRadPerDeg);
   throw error(where);
+}
+
+bool ArcosClient::ensure_limits() {
+  if (!limits_) return true;
+  for (int attempt = 0; attempt < options_.command_tries; ++attempt) {
+    if (!request_config()) {
+      if (lost()) return false;
+      continue;
+    }
+    if (config_->trans_vel_max == limits_->trans_vel_max && config_->rot_vel_max == limits_->rot_vel_max &&
+        accelerations_set())
+      return true;
+    ++session_.stats().limit_retries;
+    if (attempt > 0) session_.flush_device();
+    session_.send_int(protocol::command::kSetV, static_cast<std::int32_t>(limits_->trans_vel_max));
+    session_.send_int(protocol::command::kSetRv, static_cast<std::int32_t>(limits_->rot_vel_max));
+    send_accelerations();
+  }
+  throw error("the CONFIG shows other working limits (SETV/SETRV/SETA/SETRA) than the session's after " +
+              std::to_string(options_.command_tries) + " tries");
 }
 
 void ArcosClient::disconnect() {

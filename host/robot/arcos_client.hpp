@@ -91,6 +91,10 @@ class ArcosClient {
   bool ensure_motors_enabled();
   // At rest: VEL 0 and RVEL 0 until the SIPs show no motion.
   bool halt(int max_sips);
+  // The working limits the session started with (top speeds SETV/SETRV, accelerations SETA/SETRA) still in force,
+  // as CONFIG shows them, set again where not. A corrupted frame that passes the checksum (two flipped bits that
+  // cancel) can change one for good: SETRV 1 leaves every turn at 1 deg/s. Throws LinkError when they do not take.
+  bool ensure_limits();
   // MobileSim's SIM_SET_POSE until SIMSTAT reports the robot there (at rest); throws LinkError when the server
   // sends no SIMSTAT (a real robot cannot be placed).
   bool place(double x_m, double y_m, double heading_rad);
@@ -146,8 +150,10 @@ class ArcosClient {
   enum class Confirm { kTook, kLost, kNoEffect };
   template <typename Send, typename Took>
   Confirm confirm(Send&& send, Took&& took, std::uint64_t& retries);
-  // CONFIG until a 0x20 arrives (wall clock: the SIP cycle is not known yet); false when none came.
+  // CONFIG until a 0x20 arrives (two SIP cycles a try, as ARIA's 200 ms); false when none came.
   bool request_config();
+  // SETA and SETRA, accelerations and decelerations, as the options ask for them.
+  void send_accelerations();
   // The accelerations the options ask for, as the robot clamps them; true when the CONFIG shows them.
   [[nodiscard]] bool accelerations_set() const;
   [[nodiscard]] LinkError error(const std::string& what) const;
@@ -157,6 +163,10 @@ class ArcosClient {
   std::string path_;
   DeviceIdentity identity_;
   std::optional<protocol::ConfigPacket> config_;
+  struct Limits {
+    std::int64_t trans_vel_max = 0, rot_vel_max = 0;
+  };
+  std::optional<Limits> limits_;  // from the session's first CONFIG
   std::optional<protocol::SimStat> sim_stat_;
   std::uint64_t sim_stats_ = 0;
   protocol::StandardSip last_sip_{};

@@ -6,6 +6,11 @@
 
 namespace wmaze::robot {
 
+namespace {
+// How many IRSTATUS packets a CONFIG's reply is waited for before it is sent again (0.5 s at the board's 100 ms).
+constexpr std::uint64_t kConfigWaitStatuses = 5;
+}  // namespace
+
 IrClient::IrClient(asio::io_context& io, IrOptions options) : options_(options), session_(io, "ir") {
   session_.set_on_frame([this](const protocol::FrameView& f) { on_frame(f); });
 }
@@ -88,7 +93,12 @@ std::optional<protocol::IrConfig> IrClient::request_config() {
     if (attempt > 0) ++session_.stats().config_retries;
     if (attempt > 1) session_.flush_device();
     session_.send_int(protocol::command::kConfig, 1);
-    session_.run_until([&] { return configs_ > before || session_.lost(); }, options_.reply_timeout);
+    // While the status stream runs the wait is counted in its packets (robot time); the wall clock is the bound.
+    const std::uint64_t statuses = state_.statuses;
+    session_.run_until([&] {
+      return configs_ > before || (options_.period_ms != 0 && state_.statuses >= statuses + kConfigWaitStatuses) ||
+             session_.lost();
+    }, options_.reply_timeout);
   }
   if (configs_ == before) return std::nullopt;
   return config_;

@@ -30,6 +30,7 @@ void LinkSession::open(const std::string& path, unsigned baud) {
 void LinkSession::close() { port_.close(); }
 
 void LinkSession::on_bytes(std::span<const std::uint8_t> bytes) {
+  bytes_read_ += bytes.size();
   decoder_.feed(bytes, [this](const protocol::DecoderEvent& e) {
     if (e.kind == protocol::DecoderEvent::Kind::kRejected) {
       stats_.rejected_bytes += e.bytes;
@@ -51,6 +52,7 @@ bool LinkSession::send(std::span<const std::uint8_t> frame) {
     lost_ = true;
     return false;
   }
+  bytes_written_ += frame.size();
   return true;
 }
 

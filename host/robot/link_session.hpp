@@ -60,6 +60,7 @@ struct LinkStats {
   std::uint64_t pose_retries = 0;    // SIM_SET_POSE again: SIMSTAT's true pose not at the start
   std::uint64_t stop_retries = 0;    // the stop again: the SIPs still showed motion
   std::uint64_t motion_retries = 0;  // an action's VEL/RVEL again: the SIPs' speeds were not the commanded ones
+  std::uint64_t limit_retries = 0;   // SETV/SETRV/SETA/SETRA again: the CONFIG showed other working limits
   std::uint64_t flushes = 0;         // fillers sent before a retry (see LinkSession::flush_device)
 };
 
@@ -92,6 +93,9 @@ class LinkSession {
   [[nodiscard]] bool lost() const { return lost_; }
   [[nodiscard]] bool is_open() const { return port_.is_open(); }
   [[nodiscard]] const std::string& path() const { return port_.path(); }
+  // Bytes read from and written to the device since construction, over every open (wmaze-sim's lockstep counts).
+  [[nodiscard]] std::uint64_t bytes_read() const { return bytes_read_; }
+  [[nodiscard]] std::uint64_t bytes_written() const { return bytes_written_; }
   [[nodiscard]] const LinkStats& stats() const { return stats_; }
   [[nodiscard]] LinkStats& stats() { return stats_; }
   [[nodiscard]] asio::io_context& io() { return io_; }
@@ -111,6 +115,8 @@ class LinkSession {
   OnFrame on_frame_;
   bool lost_ = false;
   LinkStats stats_;
+  std::uint64_t bytes_read_ = 0;
+  std::uint64_t bytes_written_ = 0;
 };
 
 }  // namespace wmaze::robot

@@ -1,6 +1,7 @@
 // robot::PioneerRobot: act = drive (v, w) for step_s of SIP time, stop, ask the IR board; then sonar avoidance.
 #include "robot/pioneer_robot.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -71,6 +72,8 @@ bool PioneerRobot::check_speeds() {
       std::abs(st.rot_vel_rps - commanded_.turn_rate_rps) <= options_.turn_tolerance_rps)
     return false;
   ++arcos_->session().stats().motion_retries;
+  // A resend that did not help either: a working limit may have changed (ArcosClient::ensure_limits).
+  if (checks_left_ <= 1 && !arcos_->ensure_limits()) recover(Device::kPioneer);
   if (!arcos_->set_speeds(commanded_.speed_mps, commanded_.turn_rate_rps)) recover(Device::kPioneer);
   return true;
 }
@@ -119,6 +122,23 @@ bool PioneerRobot::avoid() {
   return true;
 }
 
+std::uint64_t PioneerRobot::remaining_sips(const RobotAction& a, const ArcosState& from, std::uint64_t step_sips) const {
+  // The part of the move done so far, by odometry: the distance travelled for an action that drives (a move
+  // never carries the robot farther than one move should, which the episode's floor relies on), the angle
+  // turned for one that only turns.
+  const ArcosState& now = arcos_->state();
+  const double step_s = static_cast<double>(step_sips) * arcos_->sip_cycle_s();
+  double done = 0.0;
+  if (std::abs(a.speed_mps) > 1e-9) {
+    done = std::hypot(now.x_m - from.x_m, now.y_m - from.y_m) / (std::abs(a.speed_mps) * step_s);
+  } else if (std::abs(a.turn_rate_rps) > 1e-9) {
+    done = std::abs(std::remainder(now.heading_rad - from.heading_rad, 2.0 * std::numbers::pi)) /
+           (std::abs(a.turn_rate_rps) * step_s);
+  }
+  const double left = std::clamp(1.0 - done, 0.0, 1.0);
+  return static_cast<std::uint64_t>(std::ceil(left * static_cast<double>(step_sips)));
+}
+
 experiment::StepOutcome PioneerRobot::act(int action) {
   if (action < 0 || action >= static_cast<int>(options_.actions.size()))
     throw std::out_of_range("PioneerRobot::act: action " + std::to_string(action));
@@ -130,6 +150,7 @@ experiment::StepOutcome PioneerRobot::act(int action) {
   // The step is counted in SIP cycles (received or lost SIPs), i.e. robot time.
   const auto step_sips = static_cast<std::uint64_t>(std::max(1L, std::lround(options_.step_s / arcos_->sip_cycle_s())));
   const std::uint64_t start = arcos_->state().cycles;
+  const ArcosState from = arcos_->state();
   std::uint64_t until = start + step_sips;
   experiment::StepOutcome out;
   while (arcos_->state().cycles < until && !out.goal) {
@@ -137,8 +158,9 @@ experiment::StepOutcome PioneerRobot::act(int action) {
     if (!arcos_->state().motors_enabled)
       throw experiment::EpisodeFault("the motors were disabled during an action (SIP flag)");
     out.goal = ir_->platform();  // the board says so at once: stop on the platform
-    // A lost VEL/RVEL left other speeds: sent again, and the step runs its full time from there.
-    if (!out.goal && arcos_->state().cycles < start + step_sips && check_speeds()) until = arcos_->state().cycles + step_sips;
+    // A lost VEL/RVEL left other speeds: sent again, and the step runs on for what it has not done yet.
+    if (!out.goal && arcos_->state().cycles < start + step_sips && check_speeds())
+      until = arcos_->state().cycles + remaining_sips(a, from, step_sips);
   }
   if (!options_.lab_timing || out.goal) halt();
   if (!out.goal) {

@@ -86,6 +86,8 @@ class PioneerRobot final : public experiment::Robot {
   // Once the speeds can have been reached after drive() (up to three times): when the SIPs' speeds are not the
   // commanded ones (and no wheel is stalled), sends them again; true when it did.
   bool check_speeds();
+  // SIP cycles an action resent at this point still has to run: what the odometry since `from` has not done of it.
+  [[nodiscard]] std::uint64_t remaining_sips(const RobotAction& a, const ArcosState& from, std::uint64_t step_sips) const;
   // The motors-enabled bit before motion (ENABLE again while clear).
   void ensure_enabled();
   // kSimSetPose with a platform: a detection away from the platform is an EpisodeFault.

@@ -96,6 +96,7 @@ int main(int argc, char** argv) {
   double slip = 0.0, sonar_noise = 0.0;
   std::uint64_t seed = 1;
   bool own_link_dir = false;
+  bool lockstep = false;
   app.add_option("--link-dir", link_dir, "Make DIR/pioneer and DIR/ir symlinks to the ptys (and DIR/camera.sock, DIR/control.sock)");
   app.add_flag("--own-link-dir", own_link_dir,
                "Remove --link-dir when this program ends, however it ends (the caller made it for this run)");
@@ -113,6 +114,9 @@ int main(int argc, char** argv) {
   app.add_option("--slip", slip, "Relative std. dev. of encoder travel per ms (odometry slip)")->check(wmaze::cli::range(0.0, 1.0));
   app.add_option("--sonar-noise", sonar_noise, "Std. dev. of sonar ranges, metres")->check(wmaze::cli::range(0.0, 1.0));
   app.add_option("--seed", seed, "Seed of the noise and fault streams");
+  app.add_flag("--lockstep", lockstep,
+               "With --speed max: the clock runs only as the host's 'idle' reports on the control socket allow, so "
+               "one seed gives one run (wmaze sim-run does this; other clients leave the clock stopped)");
   wmaze::cli::check_numbers(app);
   try {
     app.parse(argc, argv);
@@ -193,6 +197,11 @@ int main(int argc, char** argv) {
   o.body.sonar_noise_m = sonar_noise;
   o.body.noise_seed = seed;
   o.fault_seed = seed;
+  o.lockstep = lockstep;
+  if (lockstep && (o.speed > 0.0 || firmware != "host" || tcp_port > 0)) {
+    std::cerr << "wmaze-sim: --lockstep needs --speed max and --firmware host, without --tcp\n";
+    return 2;
+  }
 
   try {
     wmaze::sim::Simulator sim(std::move(o));

@@ -3,6 +3,7 @@ if(TARGET wmaze_firmware_host AND TARGET wmaze_world AND TARGET wmaze_render)
   add_library(wmaze_sim_devices STATIC
     pty.cpp
     device_uart.cpp
+    lockstep.cpp
     robot_body.cpp
     simulator.cpp
     tcp_read_probe.cpp

@@ -36,11 +36,46 @@ std::size_t DeviceUart::mangle(std::span<std::uint8_t> bytes, world::Rng& rng) {
 }
 
 std::size_t DeviceUart::do_read(std::span<std::uint8_t> out) {
+  if (lockstep_) {
+    std::size_t n = 0;
+    for (; n < out.size() && !in_queue_.empty(); ++n) {
+      out[n] = in_queue_.front();
+      in_queue_.pop_front();
+    }
+    return mangle(out.first(n), rng_in_);
+  }
   if (transport_ == nullptr || !readable_) return 0;
   const std::size_t n = transport_->read(out);
   if (n == 0) readable_ = false;
   bytes_in_ += n;
   return mangle(out.first(n), rng_in_);
+}
+
+void DeviceUart::prefetch() {
+  if (transport_ == nullptr) return;
+  std::array<std::uint8_t, 512> buf{};
+  for (;;) {
+    const std::size_t n = transport_->read(buf);
+    if (n == 0) return;
+    bytes_in_ += n;
+    in_queue_.insert(in_queue_.end(), buf.begin(), buf.begin() + static_cast<std::ptrdiff_t>(n));
+  }
+}
+
+void DeviceUart::put(std::span<const std::uint8_t> bytes) {
+  if (corked_) {
+    cork_.insert(cork_.end(), bytes.begin(), bytes.end());
+    return;
+  }
+  bytes_sent_ += bytes.size();
+  bytes_delivered_ += transport_->write(bytes);
+}
+
+void DeviceUart::uncork() {
+  corked_ = false;
+  if (cork_.empty()) return;
+  if (transport_ != nullptr) put(cork_);
+  cork_.clear();
 }
 
 void DeviceUart::flush_delayed() {
@@ -52,18 +87,14 @@ void DeviceUart::flush_delayed() {
     chunk[n++] = held_out_.front().byte;
     held_out_.pop_front();
   }
-  if (n > 0 && transport_ != nullptr) {
-    transport_->write(std::span<const std::uint8_t>(chunk.data(), n));
-    bytes_sent_ += n;
-  }
+  if (n > 0 && transport_ != nullptr) put(std::span<const std::uint8_t>(chunk.data(), n));
 }
 
 std::size_t DeviceUart::do_write(std::span<const std::uint8_t> bytes) {
   bytes_out_ += bytes.size();
   if (transport_ == nullptr) return bytes.size();  // no client: the line is open, the bytes go nowhere
   if (!rates_.any()) {
-    transport_->write(bytes);
-    bytes_sent_ += bytes.size();
+    put(bytes);
     return bytes.size();
   }
   std::array<std::uint8_t, 512> buf{};
@@ -82,10 +113,7 @@ std::size_t DeviceUart::do_write(std::span<const std::uint8_t> bytes) {
         held_out_.push_back({held_out_.empty() ? now_ms_ + rates_.delay_ms : held_out_.back().release_ms, buf[i]});
       }
     }
-    if (direct > 0) {
-      transport_->write(std::span<const std::uint8_t>(buf.data(), direct));
-      bytes_sent_ += direct;
-    }
+    if (direct > 0) put(std::span<const std::uint8_t>(buf.data(), direct));
     done += take;
   }
   return bytes.size();

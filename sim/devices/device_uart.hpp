@@ -6,6 +6,7 @@
 #include <deque>
 #include <span>
 #include <string_view>
+#include <vector>
 
 #include "firmware/hal/uart.hpp"
 #include "sim/world/rng.hpp"
@@ -54,6 +55,21 @@ class DeviceUart final : public hal::Uart {
   // Writes whose release time has come (delayed bytes); called every tick.
   void flush_delayed();
 
+  // Lockstep (docs/sil.md): the clock moves only once the client has read every byte the transport accepted and
+  // the device holds every byte the client wrote. Both need the transport's own counts, and the input must be
+  // taken off the transport at a moment of the clock's choosing, not by the core in the middle of a tick.
+  // While lockstepped, the core reads only what prefetch() moved into the input queue.
+  void set_lockstep(bool on) { lockstep_ = on; }
+  // Moves everything the transport has into the input queue (counted in bytes_in, faults not yet applied).
+  void prefetch();
+  // Bytes the transport accepted for the client (what it can read, once the kernel passed them on).
+  [[nodiscard]] std::uint64_t bytes_delivered() const { return bytes_delivered_; }
+  // A corked port keeps what the core writes until uncork(): a tick's output on two links goes out one link
+  // at a time, so the client sees the two in one order, whatever its kernel and scheduler do.
+  void cork() { corked_ = true; }
+  void uncork();
+  [[nodiscard]] bool has_corked_output() const { return !cork_.empty(); }
+
  private:
   std::size_t do_read(std::span<std::uint8_t> out) override;
   std::size_t do_write(std::span<const std::uint8_t> bytes) override;
@@ -78,6 +94,14 @@ class DeviceUart final : public hal::Uart {
   std::uint64_t bytes_out_ = 0;
   std::uint64_t bytes_sent_ = 0;
   std::uint64_t bytes_in_ = 0;
+  std::uint64_t bytes_delivered_ = 0;
+  bool lockstep_ = false;
+  std::deque<std::uint8_t> in_queue_;  // prefetched, not yet read by the core
+  bool corked_ = false;
+  std::vector<std::uint8_t> cork_;
+
+  // Hands bytes to the transport (or to the cork).
+  void put(std::span<const std::uint8_t> bytes);
 };
 
 }  // namespace wmaze::sim

@@ -13,6 +13,7 @@
 #include <sys/un.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -105,6 +106,13 @@ Simulator::Simulator(SimOptions options) : options_(std::move(options)), finder_
   board_ = std::make_unique<firmware::ir::Board>(*ports_[1].uart, *ir_inputs_);
   const auto sip_ms = static_cast<std::uint16_t>(server_->params().sip_cycle_ms);
   const double speed = options_.speed > 0 ? options_.speed : 0.0;
+  if (options_.lockstep) {
+    if (options_.speed > 0) throw std::invalid_argument("--lockstep needs --speed max");
+    if (options_.firmware != "host") throw std::invalid_argument("--lockstep needs --firmware host");
+    if (options_.tcp_port > 0) throw std::invalid_argument("--lockstep works over the ptys, not with --tcp");
+    lockstep_.emplace();
+    for (Port& p : ports_) p.uart->set_lockstep(true);
+  }
   body_->set_intervals(sip_ms, speed > 0 ? static_cast<std::uint16_t>(std::lround(sip_ms / speed)) : 0);
 }
 
@@ -179,6 +187,7 @@ std::string Simulator::status_json() const {
   j["scenario"] = options_.scenario.name;
   j["perception_size"] = finder_.size();
   j["firmware"] = options_.firmware;
+  j["lockstep"] = lockstep_.has_value();
   if (qemu_) j["qemu_pids"] = {qemu_->pid(0), qemu_->pid(1)};  // the ARCOS and IR boards' QEMU processes
   j["pid"] = ::getpid();
   return j.dump();
@@ -264,6 +273,7 @@ std::string Simulator::control(const std::string& line) {
       j["watchdog_tripped"] = qemu_ ? qemu_->watchdog_tripped() : server_->watchdog_tripped();
       j["sips"] = qemu_ ? qemu_->session_packets(0) : server_->sips_sent();
       j["camera_frames"] = frames_served_;
+      if (lockstep_) j["lockstep"] = {{"reports", lockstep_->reports()}, {"rebases", lockstep_->rebases()}};
       if (qemu_) {
         j["qemu"] = {{"board_ms", {qemu_->board_ms(0), qemu_->board_ms(1)}},
                      {"pauses", {qemu_->pauses(0), qemu_->pauses(1)}},
@@ -281,6 +291,12 @@ std::string Simulator::control(const std::string& line) {
       }
       return j.dump();
     }
+    if (verb == "idle") {  // a host's lockstep report: no answer
+      const std::optional<HostReport> r = parse_host_report(line);
+      if (!r) return "error: idle OPEN READ WRITTEN OPEN READ WRITTEN (pioneer, ir)";
+      if (lockstep_) lockstep_->report(*r, wall_ms());
+      return "";
+    }
     if (verb == "quit") {
       quit_ = true;
       return "ok";
@@ -288,7 +304,7 @@ std::string Simulator::control(const std::string& line) {
   } catch (const std::exception& e) {
     return std::string("error: ") + e.what();
   }
-  return "error: unknown command '" + verb + "' (hangup, faults, pose, stat, quit)";
+  return "error: unknown command '" + verb + "' (hangup, faults, pose, stat, idle, quit)";
 }
 
 void Simulator::accept_clients(int listen_fd, std::vector<Client>& clients) {
@@ -331,9 +347,10 @@ void Simulator::serve_control(Client& c) {
     if (n < 0) return;
     c.in.append(buf.data(), static_cast<std::size_t>(n));
     for (auto nl = c.in.find('\n'); nl != std::string::npos; nl = c.in.find('\n')) {
-      const std::string reply = control(c.in.substr(0, nl)) + "\n";
+      const std::string reply = control(c.in.substr(0, nl));
       c.in.erase(0, nl + 1);
-      write_all(c.fd, reply.data(), reply.size());
+      if (reply.empty()) continue;
+      write_all(c.fd, (reply + "\n").data(), reply.size() + 1);
     }
   }
 }
@@ -418,9 +435,61 @@ void Simulator::service_io_us(std::int64_t timeout_us) {
   std::erase_if(control_clients_, [](const Client& c) { return c.fd < 0; });
 }
 
+std::array<LinkCounts, kLockstepLinks> Simulator::lockstep_counts() const {
+  std::array<LinkCounts, kLockstepLinks> c{};
+  for (std::size_t i = 0; i < c.size(); ++i) {
+    const Port& p = ports_[i];
+    c[i] = {p.fd_uart.has_value() && p.uart->transport() == &*p.fd_uart, p.uart->bytes_delivered(), p.uart->bytes_in()};
+  }
+  return c;
+}
+
+void Simulator::run_lockstep(const std::atomic<bool>& stop) {
+  while (!stop.load(std::memory_order_relaxed) && !quit_) {
+    const std::int64_t wall = wall_ms();
+    for (int i = 0; i < kDeviceCount; ++i) {
+      Port& p = ports_[static_cast<std::size_t>(i)];
+      if (p.back_at_wall_ms >= 0 && wall >= p.back_at_wall_ms) open_port(static_cast<Device>(i));
+    }
+    for (Port& p : ports_) p.uart->prefetch();
+    const std::array<LinkCounts, kLockstepLinks> counts = lockstep_counts();
+    if (!lockstep_->in_step(counts, wall)) {
+      service_io_us(2000);  // a report, the host's bytes or a camera request wakes it
+      continue;
+    }
+    // Output a tick left on the Pioneer's link goes out once the host has taken the IR board's.
+    if (ports_[0].uart->has_corked_output()) {
+      ports_[0].uart->uncork();
+      service_io(0);
+      continue;
+    }
+    service_io(0);  // camera frames and control lines are answered at this moment of virtual time
+    // The host holds neither link (before its first open, after its last close): the clock runs in real time.
+    const bool host_gone = !lockstep_->engaged(counts);
+    if (!host_gone && !lockstep_->may_tick()) {  // the grant is spent: wait for the host
+      service_io_us(2000);
+      continue;
+    }
+    for (int i = 0; i < (host_gone ? 1 : 1000) && (host_gone || lockstep_->may_tick()); ++i) {
+      const std::array<std::uint64_t, kDeviceCount> before{ports_[0].uart->bytes_sent(), ports_[1].uart->bytes_sent()};
+      ports_[0].uart->cork();
+      tick();
+      lockstep_->ticked();
+      const bool ir_wrote = ports_[1].uart->bytes_sent() != before[1];
+      if (!ir_wrote || !ports_[0].uart->has_corked_output()) ports_[0].uart->uncork();
+      if (ir_wrote || ports_[0].uart->bytes_sent() != before[0] || ports_[0].uart->has_corked_output()) break;
+    }
+    if (host_gone) service_io(1);
+  }
+}
+
 void Simulator::run(const std::atomic<bool>& stop) {
   if (qemu_) {
     run_qemu(stop);
+    return;
+  }
+  if (lockstep_) {
+    run_lockstep(stop);
     return;
   }
   const bool max_speed = options_.speed <= 0.0;

@@ -15,6 +15,7 @@
 #include "firmware/ports/host/fd_uart.hpp"
 #include "sim/devices/camera_server.hpp"
 #include "sim/devices/device_uart.hpp"
+#include "sim/devices/lockstep.hpp"
 #include "sim/devices/pty.hpp"
 #include "sim/devices/robot_body.hpp"
 #include "sim/devices/tcp_read_probe.hpp"
@@ -39,6 +40,9 @@ struct SimOptions {
   std::uint64_t fault_seed = 1;
   // --speed max: how long (wall microseconds) the clock waits for a client's answer after it read a packet.
   int response_window_us = 150;
+  // --speed max --lockstep: the clock runs only as the host's reports on the control socket allow (lockstep.hpp);
+  // it does not run at all before the first report.
+  bool lockstep = false;
   // "host": the cores through the host port; "qemu:<board>": the cross images under qemu-system-arm.
   std::string firmware = "host";
   std::string qemu_program;    // empty: qemu-system-arm from PATH
@@ -117,6 +121,9 @@ class Simulator {
   // The processor-in-the-loop backend (simulator_qemu.cpp).
   void start_qemu();
   void run_qemu(const std::atomic<bool>& stop);
+  // --lockstep: the max-speed clock held by the host's reports instead of by what the ptys show.
+  void run_lockstep(const std::atomic<bool>& stop);
+  [[nodiscard]] std::array<LinkCounts, kLockstepLinks> lockstep_counts() const;
 
   SimOptions options_;
   std::unique_ptr<RobotBody> body_;
@@ -138,6 +145,7 @@ class Simulator {
   bool quit_ = false;
   std::uint64_t frames_served_ = 0;
   std::unique_ptr<QemuBackend> qemu_;
+  std::optional<Lockstep> lockstep_;
   // Further descriptors service_io polls (the QEMU sockets), and what it saw on them.
   std::vector<int> extra_poll_fds_;
   std::vector<short> extra_revents_;

@@ -78,6 +78,13 @@ if(TARGET wmaze_sim_devices)
   target_compile_definitions(sil_robot_body_noise_test PRIVATE WMAZE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   wmaze_warnings(sil_robot_body_noise_test)
   add_test(NAME sil_robot_body_noise_test COMMAND sil_robot_body_noise_test)
+
+  add_executable(sil_lockstep_test lockstep_test.cpp)
+  target_link_libraries(sil_lockstep_test PRIVATE wmaze_sim_devices GTest::gtest_main)
+  wmaze_warnings(sil_lockstep_test)
+  add_test(NAME sil_lockstep_test COMMAND sil_lockstep_test)
+  set_tests_properties(sil_lockstep_test PROPERTIES LABELS input)
+  wmaze_input_test(sil_lockstep_test)
 endif()
 
 # A faulty link never yields a wrong result: wmaze sim-run / wmaze run through wmaze-sim's faults and hang-ups.

@@ -1,10 +1,12 @@
 // A faulty link never yields a wrong result: `wmaze sim-run` / `wmaze run` through wmaze-sim's fault options and
-// hang-ups either fail with a clear message or give numbers that obey the geometric floor and match a clean run's.
+// hang-ups either fail with a clear message or give numbers that obey the geometric floor and match a clean run's
+// (within its 95 % CI); and with one seed, a run through faults and noise is the same run every time.
 // The tests drive the programs and read only what they print and write (exit code, stderr, the run folder).
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cmath>
@@ -19,7 +21,11 @@
 #include <thread>
 #include <vector>
 
+#include <asio/io_context.hpp>
+
+#include "robot/arcos_client.hpp"
 #include "run_options.hpp"
+#include "wmaze/protocol/commands.hpp"
 #include "sim/world/kinematics.hpp"
 #include "sim_process.hpp"
 
@@ -119,39 +125,63 @@ void expect_the_floor_is_obeyed(const fs::path& folder) {
   }
 }
 
-// The clean run every faulty one is compared with (same learner seed), run once: its training phase. (The
-// evaluation of one trial after 20 training episodes swings between 13 and 50 moves from run to run without any
-// fault, as timing through the ptys is not bit-deterministic and learning is chaotic; the mean of the 20 training
-// episodes stays within a few moves, 32-39 over 17 runs with and without faults. A robot that never moves spends
-// 50 moves in every episode.)
-const nlohmann::json& clean_training() {
-  static const nlohmann::json training = [] {
-    const ProgramRun r = sim_run(2008, "", 0);
-    if (r.exit_code != 0) throw std::runtime_error("the clean run failed: " + r.err);
-    return phase(r.folder, "training");
+// What clean runs give: learner seeds 2008-2012 without faults, 20 training episodes each. sim-run keeps
+// wmaze-sim's clock in lockstep with the host, so each of these runs, and each faulty run below with its fault
+// seed, is the same every time: a bound that holds holds on every machine. One run's own CI is not the bound:
+// learning is chaotic, so a fault's perturbation makes the run another draw from the distribution of runs, and
+// one clean run's CI of its 20 episodes left out 2 of 6 other clean seeds (34.3 [26.1, 42.5] against 29.5-41.7).
+// The bound is the 95 % prediction interval of one more run: mean +- t(0.975, n-1) sd sqrt(1 + 1/n).
+struct CleanRuns {
+  std::vector<double> means;
+  double low = 0.0, high = 0.0;
+  bool mostly_found = true;  // every clean run found the platform in most training episodes
+};
+
+const CleanRuns& clean_runs() {
+  static const CleanRuns runs = [] {
+    constexpr std::array<int, 5> kSeeds{2008, 2009, 2010, 2011, 2012};
+    constexpr double kT975Df4 = 2.776;  // Student's t, 97.5 % quantile, 4 degrees of freedom
+    std::vector<std::future<ProgramRun>> pending;
+    for (const int seed : kSeeds) pending.push_back(std::async(std::launch::async, [seed] { return sim_run(seed, "", 0); }));
+    CleanRuns c;
+    for (auto& f : pending) {
+      const ProgramRun r = f.get();
+      if (r.exit_code != 0) throw std::runtime_error("a clean run failed: " + r.err);
+      const nlohmann::json t = phase(r.folder, "training");
+      c.means.push_back(t.at("mean_moves").get<double>());
+      if (2 * t.at("not_found").get<int>() >= t.at("episodes").get<int>()) c.mostly_found = false;
+    }
+    const double n = static_cast<double>(c.means.size());
+    double mean = 0.0, ss = 0.0;
+    for (double m : c.means) mean += m / n;
+    for (double m : c.means) ss += (m - mean) * (m - mean);
+    const double half = kT975Df4 * std::sqrt(ss / (n - 1.0)) * std::sqrt(1.0 + 1.0 / n);
+    c.low = mean - half;
+    c.high = mean + half;
+    return c;
   }();
-  return training;
+  return runs;
 }
 
-// Against the clean run: a robot whose commands never took (motors not enabled) finds nothing in 20 episodes,
-// where the clean one finds the platform in most of them. Means are not compared: sim-run at --speed max is not
-// bit-deterministic (commands land on a SIP or the next by wall-clock timing), and the clean run's own training
-// mean ranged 29.9-47.1 moves between runs, so any bound wide enough not to fail clean suites catches nothing the
-// floor and this check do not.
+// The faulty run's training mean lies within the clean runs' prediction interval, and it finds the platform
+// where clean runs mostly do (a robot whose commands never took finds nothing in 20 episodes: 50 moves each).
 void expect_the_clean_training(const fs::path& folder) {
-  const nlohmann::json& clean = clean_training();
+  const CleanRuns& clean = clean_runs();
   const nlohmann::json training = phase(folder, "training");
   ASSERT_FALSE(training.is_null()) << folder;
-  if (2 * clean.at("not_found").get<int>() < clean.at("episodes").get<int>()) {
+  const double moves = training.at("mean_moves").get<double>();
+  EXPECT_GE(moves, clean.low) << folder;
+  EXPECT_LE(moves, clean.high) << folder;
+  if (clean.mostly_found) {
     EXPECT_LT(training.at("not_found").get<int>(), training.at("episodes").get<int>()) << folder;
   }
 }
 
 // Either a clear failure (exit 1, a message naming the device, the folder if any marked partial) or a result that
-// obeys the floor and whose training mean matches the clean run's.
+// obeys the floor and whose training mean lies where clean runs put theirs.
 void expect_right_or_a_clear_failure(const ProgramRun& r, const std::string& what) {
   SCOPED_TRACE(what);
-  const nlohmann::json& clean = clean_training();
+  const CleanRuns& clean = clean_runs();
   if (r.exit_code != 0) {
     EXPECT_EQ(r.exit_code, 1) << r.err;
     EXPECT_TRUE(r.err.find("pioneer") != std::string::npos || r.err.find("ir ") != std::string::npos ||
@@ -172,9 +202,11 @@ void expect_right_or_a_clear_failure(const ProgramRun& r, const std::string& wha
   ASSERT_FALSE(eval.is_null()) << r.out;
   const nlohmann::json s = nlohmann::json::parse(slurp(r.folder / "summary.json"));
   EXPECT_EQ(s.value("status", ""), "complete");
-  std::printf("  %s: training %.1f moves (clean %.1f [%.1f, %.1f]), %.1f after training, %d episodes redone\n",
-              what.c_str(), moves, clean.at("mean_moves").get<double>(), clean.at("ci95").at(0).get<double>(),
-              clean.at("ci95").at(1).get<double>(), eval.at("mean_moves").get<double>(), s.value("episodes_redone", -1));
+  std::printf("  %s: training %.1f moves (clean runs %.1f-%.1f, 95 %% prediction interval [%.1f, %.1f]), %.1f after "
+              "training, %d episodes redone\n",
+              what.c_str(), moves, *std::min_element(clean.means.begin(), clean.means.end()),
+              *std::max_element(clean.means.begin(), clean.means.end()), clean.low, clean.high,
+              eval.at("mean_moves").get<double>(), s.value("episodes_redone", -1));
 }
 
 void faulty_runs(const std::string& fault, std::initializer_list<int> fault_seeds) {
@@ -199,6 +231,68 @@ TEST(FaultyLinks, dropped_bytes_at_1_percent_give_a_right_result_or_a_clear_fail
 TEST(FaultyLinks, delayed_bytes_give_a_right_result_or_a_clear_failure) {
   faulty_runs("pioneer:delay=0.01,delay_ms=150", {1});
   faulty_runs("ir:delay=0.01,delay_ms=150", {1});
+}
+
+// The results of a run: every episode (episodes.csv), the summary with its link counters (summary.json: no wall
+// times or paths in it) and the robot time (parameters.json).
+std::string results_of(const ProgramRun& r) {
+  const nlohmann::json p = nlohmann::json::parse(slurp(r.folder / "parameters.json"));
+  return slurp(r.folder / "episodes.csv") + slurp(r.folder / "summary.json") + "robot_s " +
+         p.at("devices").at("robot_s").dump();
+}
+
+// One seed, one run: odometry slip, sonar noise and 1 % corrupted bytes, twice, give the same episodes, link
+// counters and robot time (and the same exit code: a run that gives up gives up at the same episode); the noise
+// does change them (so the comparison can fail), and so does another seed.
+TEST(Lockstep, a_noisy_faulty_sim_run_gives_the_same_numbers_twice_with_one_seed) {
+  const auto run = [](int seed, bool noise) {
+    std::string args = "sim-run --speed max --no-untrained --training " + std::to_string(kTraining) +
+                       " --evaluation " + std::to_string(kEvaluation) + " --seed " + std::to_string(seed) +
+                       " --sim-arg=--fault --sim-arg=pioneer:corrupt=0.01";
+    if (noise) args += " --sim-arg=--slip --sim-arg=0.02 --sim-arg=--sonar-noise --sim-arg=0.05";
+    const ProgramRun r = wmaze(args, "run");
+    EXPECT_TRUE(fs::exists(r.folder / "summary.json")) << r.err;
+    return r;
+  };
+  const ProgramRun a = run(2008, true);
+  const ProgramRun b = run(2008, true);
+  EXPECT_EQ(a.exit_code, b.exit_code) << a.err << b.err;
+  EXPECT_EQ(results_of(a), results_of(b));
+  EXPECT_NE(results_of(a), results_of(run(2008, false)));
+  EXPECT_NE(results_of(a), results_of(run(2009, true)));
+  const nlohmann::json p = nlohmann::json::parse(slurp(a.folder / "parameters.json"));
+  const nlohmann::json training = phase(a.folder, "training");
+  std::printf("  noisy, corrupt=0.01, seed 2008, twice: exit %d, %zu episodes, training %.2f moves, robot %.1f s\n",
+              a.exit_code, episodes(a.folder).size(), training.is_null() ? 0.0 : training.at("mean_moves").get<double>(),
+              p.at("devices").at("robot_s").get<double>());
+}
+
+// A frame that passes the checksum but is not what was sent (two flipped bits that cancel) can change a working
+// limit for good: SETRV 1 left every turn of one noisy faulty run at 1 deg/s, its steps ran on while the resent
+// RVEL never showed, and its episodes came out below the floor. The client finds such a limit in the CONFIG and
+// sets the session's again.
+TEST(VerifiedState, a_working_limit_changed_on_the_wire_is_set_again) {
+  app::SimProcess sim(WMAZE_SIM_PROGRAM, {"--speed", "max"});
+  asio::io_context io;
+  robot::ArcosClient arcos(io, robot::ArcosOptions{});
+  arcos.connect(sim.pioneer());
+  ASSERT_TRUE(arcos.config().has_value());
+  const std::int64_t rot_vel_max = arcos.config()->rot_vel_max;
+  const std::int64_t trans_vel_max = arcos.config()->trans_vel_max;
+  ASSERT_GT(rot_vel_max, 1);
+  ASSERT_TRUE(arcos.ensure_limits());
+  EXPECT_EQ(arcos.stats().limit_retries, 0u);  // nothing to set again
+  ASSERT_TRUE(arcos.command_int(protocol::command::kSetRv, 1));
+  ASSERT_TRUE(arcos.command_int(protocol::command::kSetV, 50));
+  ASSERT_TRUE(arcos.wait_sips(2));
+  ASSERT_TRUE(arcos.ensure_limits());
+  EXPECT_EQ(arcos.stats().limit_retries, 1u);
+  EXPECT_EQ(arcos.config()->rot_vel_max, rot_vel_max);
+  EXPECT_EQ(arcos.config()->trans_vel_max, trans_vel_max);
+  // And the robot turns at the commanded rate again.
+  ASSERT_TRUE(arcos.set_speeds(0.0, 0.4));
+  ASSERT_TRUE(arcos.wait_sips(arcos.sips_to_reach(0.0, 0.4) + 1));
+  EXPECT_NEAR(arcos.state().rot_vel_rps, 0.4, 0.05);
 }
 
 // Hang-ups of 1 s and 5 s (wall time, as wmaze-sim counts them) within the default reconnect window: the run

@@ -84,8 +84,9 @@ struct RawClient {
   // Runs until `n` more SIPs arrived; returns them.
   std::vector<protocol::StandardSip> sips(int n) {
     std::vector<protocol::StandardSip> out;
+    Bytes f;  // one buffer for all (a fresh one per pass trips GCC 12's -Wfree-nonheap-object, a false positive)
     while (static_cast<int>(out.size()) < n) {
-      const Bytes f = next_sip();
+      f = next_sip();
       if (f.empty()) break;
       protocol::StandardSip s;
       protocol::decode_sip(protocol::FrameView(f), s);

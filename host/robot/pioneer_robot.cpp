@@ -194,6 +194,20 @@ void PioneerRobot::start_episode(const experiment::Pose& start) {
       ++fixes_;
       fix_robot_s_ += last_fix_->robot_s;
       wait_sips(8);
+      // No true pose on a real robot: the estimate the fix left must show the start, or the episode would
+      // begin elsewhere (a lost command on the drive there); it is then a faulty episode, redone.
+      const experiment::Pose at = estimate_.pose(arcos_->state());
+      const double off_m = std::hypot(at.x_m - start.x_m, at.y_m - start.y_m);
+      const double off_rad = std::abs(std::remainder(at.heading_rad - start.heading_rad, 2.0 * std::numbers::pi));
+      if (off_m > options_.wall_start_tolerance_m || off_rad > options_.wall_start_tolerance_rad) {
+        char why[200];
+        std::snprintf(why, sizeof why,
+                      "after the wall position fix the estimate is (%.3f, %.3f, %.1f deg), not the start (%.3f, "
+                      "%.3f, %.1f deg)",
+                      at.x_m, at.y_m, at.heading_rad * 180.0 / std::numbers::pi, start.x_m, start.y_m,
+                      start.heading_rad * 180.0 / std::numbers::pi);
+        throw experiment::EpisodeFault(why);
+      }
       break;
     }
   }

@@ -40,6 +40,9 @@ struct PioneerOptions {
   int stop_timeout_sips = 30;  // how long to wait for the robot to come to rest
   // An action counts as under way when the SIPs' speeds are this close to the commanded ones (VEL/RVEL are sent
   // again when not, as a lost command leaves the previous speeds).
+  // --position-fix wall: how far from the start the estimate may be once the drive there ended.
+  double wall_start_tolerance_m = 0.05;
+  double wall_start_tolerance_rad = 0.05;
   double speed_tolerance_mps = 0.1;
   double turn_tolerance_rps = 0.1;
   // kSimSetPose: where the platform is, so that a detection is checked against SIMSTAT's true pose (the robot's

@@ -70,7 +70,9 @@ int run_devices(const RunArgs& a, const std::string& label) {
       bar.update(pr.episodes_done, pr.episodes_total);
     }, &finished);
   } catch (const robot::LinkError& e) {
-    return failed(e);
+    // Before the run: a port that opened but has no working device behind it (no answer to SYNC0, no SIP
+    // stream), like one that cannot be opened: 2. Once episodes ran: 1 (failed() decides).
+    return failed(e, 2);
   } catch (const io::IoError& e) {
     return failed(e, 2);  // a device that cannot be opened or configured
   } catch (const io::ImageError& e) {  // a bad file in a files: camera

@@ -1,12 +1,14 @@
 // Bad input refused where it enters, for every program: exit code 2 and a message naming the option and the cause.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <fcntl.h>
 #include <unistd.h>
 
 #include <asio/io_context.hpp>
 #include <asio/ip/tcp.hpp>
 #include <asio/local/stream_protocol.hpp>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -244,6 +246,25 @@ TEST(BadInput, a_device_that_cannot_be_opened_exits_2) {
                       " --camera sim:" + (dir / "camera.sock").string() + " --out " + (dir / "run").string());
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_TRUE(says(r, (dir / "no-such-tty").string() + ": cannot open serial device: No such file or directory")) << r.output;
+  fs::remove_all(dir);
+}
+
+// A port that opens but has nothing behind it that answers (a pty whose other end stays silent): the device
+// cannot be brought up, so the run exits 2 before any episode, with the step that failed, and writes no folder.
+TEST(BadInput, a_port_with_no_device_answering_exits_2_before_the_run) {
+  const fs::path dir = scratch("silent");
+  const ListeningCamera camera(dir / "camera.sock");
+  const int master = ::posix_openpt(O_RDWR | O_NOCTTY);
+  ASSERT_GE(master, 0);
+  ASSERT_EQ(::grantpt(master), 0);
+  ASSERT_EQ(::unlockpt(master), 0);
+  const std::string silent = ::ptsname(master);
+  const Ran r = wmaze("run --no-cache --pioneer " + silent + " --ir " + (dir / "ir").string() + " --camera sim:" +
+                      (dir / "camera.sock").string() + " --out " + (dir / "run").string());
+  ::close(master);
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_TRUE(says(r, "pioneer " + silent + ": no answer to SYNC0 after 6 tries")) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "run")) << r.output;
   fs::remove_all(dir);
 }
 

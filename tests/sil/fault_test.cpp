@@ -177,13 +177,14 @@ void expect_the_clean_training(const fs::path& folder) {
   }
 }
 
-// Either a clear failure (exit 1, a message naming the device, the folder if any marked partial) or a result that
-// obeys the floor and whose training mean lies where clean runs put theirs.
+// Either a clear failure (a message naming the device; exit 2 when the device never came up, with no folder;
+// exit 1 once episodes ran, the folder marked partial) or a result that obeys the floor and whose training mean
+// lies where clean runs put theirs.
 void expect_right_or_a_clear_failure(const ProgramRun& r, const std::string& what) {
   SCOPED_TRACE(what);
   const CleanRuns& clean = clean_runs();
   if (r.exit_code != 0) {
-    EXPECT_EQ(r.exit_code, 1) << r.err;
+    EXPECT_EQ(r.exit_code, fs::exists(r.folder / "summary.json") ? 1 : 2) << r.err;
     EXPECT_TRUE(r.err.find("pioneer") != std::string::npos || r.err.find("ir ") != std::string::npos ||
                 r.err.find("episode") != std::string::npos)
         << r.err;

@@ -33,9 +33,17 @@ inline std::vector<SeenEvent> run_decoder(std::span<const std::uint8_t> input, s
     events.push_back({e.kind, e.cause, e.bytes});
     if (e.bytes == 0) return fail("empty event");
     if (offset + e.bytes > input.size()) return fail("events cover more bytes than fed");
-    if (e.kind == DecoderEvent::Kind::kFrame || e.cause != RejectCause::kGarbage) {
+    if (e.kind == DecoderEvent::Kind::kFrame) {
       if (e.data.size() != e.bytes || std::memcmp(e.data.data(), input.data() + offset, e.bytes) != 0) {
-        return fail("event bytes are not the input bytes at its offset");
+        return fail("frame bytes are not the input bytes at its offset");
+      }
+    } else if (!e.data.empty()) {
+      return fail("rejected span with bytes");
+    }
+    if (events.size() >= 2 && e.kind == DecoderEvent::Kind::kRejected) {
+      const SeenEvent& before = events[events.size() - 2];
+      if (before.kind == DecoderEvent::Kind::kRejected && before.cause == e.cause) {
+        return fail("adjacent rejected spans of one cause");
       }
     }
     if (e.kind == DecoderEvent::Kind::kFrame) {
@@ -45,7 +53,7 @@ inline std::vector<SeenEvent> run_decoder(std::span<const std::uint8_t> input, s
       if (e.data[e.bytes - 2] != (sum >> 8) || e.data[e.bytes - 1] != (sum & 0xFF)) {
         return fail("frame with a bad checksum");
       }
-    } else if (e.cause != RejectCause::kGarbage && e.data[0] != kSync1) {
+    } else if (e.cause != RejectCause::kGarbage && input[offset] != kSync1) {
       return fail("rejected frame span does not start at FA");
     }
     offset += e.bytes;

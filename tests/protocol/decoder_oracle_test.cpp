@@ -1,10 +1,12 @@
-// The frame decoder against the rescanning decoder it replaced: the same events, at the same byte, with the same
-// bytes and counters, on random, adversarial and fuzz-corpus input fed whole, in chunks and byte by byte.
+// The frame decoder against the rescanning decoder it replaced: the same events (the oracle's adjacent rejected
+// spans of one cause joined), at the same byte, with the same bytes and counters, on random, adversarial and
+// fuzz-corpus input fed whole, in chunks and byte by byte.
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <optional>
 #include <random>
 #include <string>
 #include <vector>
@@ -19,12 +21,13 @@ namespace fs = std::filesystem;
 namespace {
 
 using Bytes = std::vector<std::uint8_t>;
+using Kind = wp::DecoderEvent::Kind;
 
 struct Seen {
-  wp::DecoderEvent::Kind kind;
+  Kind kind;
   wp::RejectCause cause;
   std::size_t bytes;
-  Bytes data;
+  Bytes data;       // a frame's bytes
   std::size_t fed;  // bytes fed when the event came
   bool operator==(const Seen&) const = default;
 };
@@ -35,29 +38,72 @@ struct Trace {
   bool idle_after_finish = false;
 };
 
-template <typename Decoder>
-Trace trace(const Bytes& input, std::size_t chunk) {
+// Feeds `input` in chunks, handing each event to `on_event(event, fed)`.
+template <typename Decoder, typename OnEvent>
+Decoder run(const Bytes& input, std::size_t chunk, OnEvent&& on_event) {
   Decoder d;
-  Trace t;
   std::size_t fed = 0;
-  auto record = [&](const wp::DecoderEvent& e) {
-    t.events.push_back({e.kind, e.cause, e.bytes, Bytes(e.data.begin(), e.data.end()), fed});
-  };
+  auto record = [&](const wp::DecoderEvent& e) { on_event(e, fed); };
   for (std::size_t i = 0; i < input.size(); i += chunk) {
     const std::size_t n = std::min(chunk, input.size() - i);
     fed = i + n;
     d.feed(std::span<const std::uint8_t>(input.data() + i, n), record);
   }
   d.finish(record);
+  return d;
+}
+
+Seen seen(const wp::DecoderEvent& e, std::size_t fed) {
+  const Bytes data = e.kind == Kind::kFrame ? Bytes(e.data.begin(), e.data.end()) : Bytes{};
+  return {e.kind, e.cause, e.bytes, data, fed};
+}
+
+Trace trace(const Bytes& input, std::size_t chunk) {
+  Trace t;
+  const auto d = run<wp::FrameDecoder>(input, chunk, [&](const wp::DecoderEvent& e, std::size_t fed) {
+    EXPECT_TRUE(e.kind == Kind::kFrame || e.data.empty()) << "a rejected span comes without bytes";
+    t.events.push_back(seen(e, fed));
+  });
   t.counters = d.counters();
+  t.idle_after_finish = d.idle();
+  return t;
+}
+
+// The oracle's events with adjacent rejected spans of one cause joined, each joined span reported just before
+// the event after it (or at the end), and the counters that go with them.
+Trace oracle_trace(const Bytes& input, std::size_t chunk) {
+  Trace t;
+  std::optional<Seen> pending;
+  auto flush = [&](std::size_t fed) {
+    if (!pending) return;
+    pending->fed = fed;
+    t.events.push_back(*pending);
+    ++t.counters.rejected_spans[static_cast<std::size_t>(pending->cause)];
+    pending.reset();
+  };
+  std::size_t last_fed = 0;
+  const auto d = run<wp::test::RescanningDecoder>(input, chunk, [&](const wp::DecoderEvent& e, std::size_t fed) {
+    last_fed = fed;
+    if (e.kind == Kind::kRejected && pending && pending->cause == e.cause) {
+      pending->bytes += e.bytes;
+      return;
+    }
+    flush(fed);
+    if (e.kind == Kind::kRejected) pending = seen(e, fed);
+    else t.events.push_back(seen(e, fed));
+  });
+  flush(last_fed);
+  t.counters.frames = d.counters().frames;
+  t.counters.frame_bytes = d.counters().frame_bytes;
+  t.counters.rejected_bytes = d.counters().rejected_bytes;
   t.idle_after_finish = d.idle();
   return t;
 }
 
 void expect_same(const Bytes& input, const std::string& what) {
   for (std::size_t chunk : {std::size_t{1}, std::size_t{7}, input.size() + 1}) {
-    const Trace oracle = trace<wp::test::RescanningDecoder>(input, chunk);
-    const Trace now = trace<wp::FrameDecoder>(input, chunk);
+    const Trace oracle = oracle_trace(input, chunk);
+    const Trace now = trace(input, chunk);
     ASSERT_EQ(now.events.size(), oracle.events.size()) << what << ", chunk " << chunk;
     for (std::size_t i = 0; i < now.events.size(); ++i) {
       ASSERT_TRUE(now.events[i] == oracle.events[i]) << what << ", chunk " << chunk << ", event " << i;

@@ -101,9 +101,51 @@ TEST(Decoder, garbage_at_the_end_is_reported_by_finish) {
 TEST(Decoder, bad_header_is_rejected_and_the_next_frame_kept) {
   const auto run = decode(concat({Bytes{0xFA, 0x00}, kVel, Bytes{0xFA, 0xFA}, kSync0}));
   ASSERT_EQ(run.frames().size(), 2U);
-  // FA 00; then FA FA FA FB: each FA not followed by FB is one 1-byte span.
-  EXPECT_EQ(run.counters.spans(RejectCause::kBadHeader), 3U);
+  // FA 00; then FA FA FA FB: the two FA not followed by FB make one 2-byte span.
+  EXPECT_EQ(run.counters.spans(RejectCause::kBadHeader), 2U);
   EXPECT_EQ(run.counters.bytes(RejectCause::kBadHeader), 4U);
+  const auto rejected = run.rejected();
+  ASSERT_EQ(rejected.size(), 2U);
+  EXPECT_EQ(rejected[0].bytes, 2U);
+  EXPECT_EQ(rejected[1].bytes, 2U);
+}
+
+TEST(Decoder, adjacent_rejections_of_one_cause_are_one_span) {
+  // Every FA FB CC starts a 207-byte candidate whose checksum fails; each is rejected up to the next FA, the
+  // last one (no FA inside) whole, which leaves 3 bytes of garbage before the frame.
+  Bytes stream;
+  for (int i = 0; i < 100; ++i) stream.insert(stream.end(), {0xFA, 0xFB, 0xCC});
+  const Bytes filler(wp::kMaxFrameBytes, 0x55);
+  const auto run = decode(concat({stream, filler, kVel}));
+  ASSERT_EQ(run.events.size(), 3U);
+  EXPECT_EQ(run.events[0].cause, RejectCause::kBadChecksum);
+  EXPECT_EQ(run.events[0].bytes, 297U + wp::kMaxFrameBytes);
+  EXPECT_EQ(run.events[1].cause, RejectCause::kGarbage);
+  EXPECT_EQ(run.events[1].bytes, 3U);
+  EXPECT_EQ(run.frames()[0], kVel);
+  EXPECT_EQ(run.counters.spans(RejectCause::kBadChecksum), 1U);
+  EXPECT_EQ(run.counters.bytes(RejectCause::kBadChecksum), 297U + wp::kMaxFrameBytes);
+}
+
+TEST(Decoder, rejected_span_is_reported_once_what_follows_it_is_known) {
+  Bytes bad = kVel;
+  bad.back() ^= 0x01;
+  wp::FrameDecoder d;
+  std::vector<wp::DecoderEvent::Kind> kinds;
+  auto record = [&](const wp::DecoderEvent& e) { kinds.push_back(e.kind); };
+  d.feed(bad, record);
+  EXPECT_TRUE(kinds.empty());  // a bad frame right after could still join its span
+  EXPECT_FALSE(d.idle());
+  d.feed(bad, record);
+  EXPECT_TRUE(kinds.empty());
+  d.feed(kVel, record);
+  EXPECT_EQ(kinds, (std::vector{wp::DecoderEvent::Kind::kRejected, wp::DecoderEvent::Kind::kFrame}));
+  EXPECT_EQ(d.counters().spans(RejectCause::kBadChecksum), 1U);
+  EXPECT_EQ(d.counters().bytes(RejectCause::kBadChecksum), 2 * bad.size());
+  d.feed(bad, record);
+  d.finish(record);
+  EXPECT_EQ(kinds.size(), 3U);
+  EXPECT_TRUE(d.idle());
 }
 
 TEST(Decoder, count_below_three_is_rejected) {
@@ -113,7 +155,7 @@ TEST(Decoder, count_below_three_is_rejected) {
     EXPECT_EQ(run.frames()[0], kVel);
     ASSERT_EQ(run.rejected().size(), 1U);
     EXPECT_EQ(run.rejected()[0].cause, RejectCause::kBadCount);
-    EXPECT_EQ(run.rejected()[0].data, (Bytes{0xFA, 0xFB, count}));
+    EXPECT_EQ(run.rejected()[0].bytes, 3U);
   }
 }
 
@@ -146,7 +188,8 @@ TEST(Decoder, bad_checksum_is_rejected_and_counted) {
   ASSERT_EQ(run.frames().size(), 1U);
   ASSERT_EQ(run.rejected().size(), 1U);
   EXPECT_EQ(run.rejected()[0].cause, RejectCause::kBadChecksum);
-  EXPECT_EQ(run.rejected()[0].data, bad);
+  EXPECT_EQ(run.rejected()[0].bytes, bad.size());
+  EXPECT_TRUE(run.rejected()[0].data.empty());
   EXPECT_EQ(run.counters.spans(RejectCause::kBadChecksum), 1U);
   EXPECT_EQ(run.counters.bytes(RejectCause::kBadChecksum), bad.size());
 }

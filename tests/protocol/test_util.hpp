@@ -19,7 +19,7 @@ std::string to_hex(const Bytes& bytes);
 struct Recorded {
   DecoderEvent::Kind kind;
   RejectCause cause;
-  Bytes data;         // frame bytes, or rejected bytes (empty for garbage)
+  Bytes data;         // frame bytes (empty for a rejected span)
   std::size_t bytes;  // span length
 };
 

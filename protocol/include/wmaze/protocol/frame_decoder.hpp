@@ -25,8 +25,10 @@ const char* reject_cause_name(RejectCause cause) noexcept;
 struct DecoderCounters {
   std::uint32_t frames = 0;       // good frames
   std::uint32_t frame_bytes = 0;  // bytes in good frames
-  std::array<std::uint32_t, kRejectCauseCount> rejected_spans{};  // by cause
-  std::array<std::uint32_t, kRejectCauseCount> rejected_bytes{};  // by cause
+  // By cause: spans as reported (each a maximal run of adjacent bytes rejected for that cause, so FA FB CC
+  // repeated is one bad_checksum span however long), counted when the span begins; and their bytes.
+  std::array<std::uint32_t, kRejectCauseCount> rejected_spans{};
+  std::array<std::uint32_t, kRejectCauseCount> rejected_bytes{};
 
   std::uint32_t spans(RejectCause c) const noexcept { return rejected_spans[static_cast<std::size_t>(c)]; }
   std::uint32_t bytes(RejectCause c) const noexcept { return rejected_bytes[static_cast<std::size_t>(c)]; }
@@ -34,14 +36,16 @@ struct DecoderCounters {
 };
 
 // What the decoder reports. Good frames and rejected spans partition the input: every byte fed
-// ends up (after finish()) in exactly one of them, reported in input order.
+// ends up (after finish()) in exactly one of them, reported in input order. Adjacent rejected bytes of
+// one cause make one span, so a span is reported only once what follows it is known: just before the
+// next event (a frame, or a span of another cause), or by finish().
 struct DecoderEvent {
   enum class Kind : std::uint8_t { kNone, kFrame, kRejected };
   Kind kind = Kind::kNone;
   RejectCause cause = RejectCause::kGarbage;  // for kRejected
   std::size_t bytes = 0;                      // length of the frame or of the rejected span
-  // The frame's bytes (kFrame) or the rejected bytes (kRejected, except kGarbage, which the decoder
-  // does not keep). Valid only during the callback.
+  // The frame's bytes (kFrame), valid only during the callback. Empty for kRejected: a span may be longer
+  // than the decoder keeps; a caller that wants its bytes keeps its own input (as wmaze-proto does).
   std::span<const std::uint8_t> data;
 
   FrameView frame() const noexcept { return FrameView(data); }
@@ -68,7 +72,7 @@ class FrameDecoder {
     }
     if (state_ == State::kWhole && head_ < end_) return;
     DecoderEvent e;
-    while (step(e)) emit(e, on_event);
+    while (step(e)) on_event(e);
   }
 
   template <typename OnEvent>
@@ -76,23 +80,25 @@ class FrameDecoder {
     for (std::uint8_t b : bytes) feed(b, on_event);
   }
 
-  // Ends the input: a frame in progress is reported truncated (and its tail rescanned), pending garbage reported.
+  // Ends the input: a frame in progress is reported truncated (and its tail rescanned), the pending span reported.
   template <typename OnEvent>
   void finish(OnEvent&& on_event) {
     DecoderEvent e;
     while (state_ != State::kHunt) {
-      emit(reject(RejectCause::kTruncated, head_), on_event);
-      while (step(e)) emit(e, on_event);
+      if (reject(RejectCause::kTruncated, head_, e)) on_event(e);
+      while (step(e)) on_event(e);
     }
-    emit(end_garbage(), on_event);
+    if (end_garbage(e)) on_event(e);
+    if (take_pending(e)) on_event(e);
   }
 
   const DecoderCounters& counters() const noexcept { return counters_; }
-  // True when no frame is in progress and no garbage is pending.
-  bool idle() const noexcept { return state_ == State::kHunt && garbage_ == 0; }
+  // True when no frame is in progress and no rejected span is waiting to be reported.
+  bool idle() const noexcept { return state_ == State::kHunt && garbage_ == 0 && pending_bytes_ == 0; }
 
  private:
-  enum class State : std::uint8_t { kHunt, kExpectSync2, kCount, kWhole };
+  // kGood: the candidate is a good frame, reported once the span before it has been.
+  enum class State : std::uint8_t { kHunt, kExpectSync2, kCount, kWhole, kGood };
   // Indices into buffer_; moved down together when it fills (by a multiple of 8, so parities and the
   // checkpoints keep their places).
   using Index = std::uint16_t;
@@ -112,20 +118,17 @@ class FrameDecoder {
     if (q % kCheckpointEvery < 2) checkpoints_[q / kCheckpointEvery][q % 2] = sum;
   }
   void make_room() noexcept;
-  // Examines the byte at cursor_ (or, waiting for a whole frame, its end); false when it needs more input.
-  // `e` is the event completed (kind kNone if none).
+  // Runs the machine over the bytes in the window until it has an event for `e` (true) or needs more input.
   bool step(DecoderEvent& e) noexcept;
-  // Rejects the candidate [start_, extent_end) up to its next FA, where hunting resumes.
-  DecoderEvent reject(RejectCause cause, Index extent_end) noexcept;
-  DecoderEvent end_garbage() noexcept;
+  // Rejects the candidate [start_, extent_end) up to its next FA, where hunting resumes. It and the garbage
+  // run below join the pending span when of its cause, else push it out into `e` (true) and become it.
+  bool reject(RejectCause cause, Index extent_end, DecoderEvent& e) noexcept;
+  bool end_garbage(DecoderEvent& e) noexcept;
+  bool add_rejected(RejectCause cause, std::uint32_t bytes, DecoderEvent& e) noexcept;
+  bool take_pending(DecoderEvent& e) noexcept;
   // The sum (mod 2^16) of the pairs (b[q] << 8 | b[q + 1]) for q <= x, q = x mod 2, since the first byte.
   std::uint16_t pair_sum_through(Index x) const noexcept;
   bool checksum_matches() const noexcept;
-
-  template <typename OnEvent>
-  static void emit(const DecoderEvent& e, OnEvent& on_event) {
-    if (e.kind != DecoderEvent::Kind::kNone) on_event(e);
-  }
 
   State state_ = State::kHunt;
   std::array<std::uint8_t, kBuffer> buffer_{};
@@ -136,7 +139,9 @@ class FrameDecoder {
   Index cursor_ = 0;  // the next byte to examine
   Index start_ = 0;   // the candidate's FA
   Index end_ = 0;     // one past the candidate's checksum, once the count is known
-  std::uint32_t garbage_ = 0;  // garbage bytes not yet reported
+  std::uint32_t garbage_ = 0;        // the garbage run in progress
+  std::uint32_t pending_bytes_ = 0;  // the rejected span not yet reported (0: none)
+  RejectCause pending_cause_ = RejectCause::kGarbage;
   DecoderCounters counters_;
 };
 

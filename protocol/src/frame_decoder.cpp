@@ -1,8 +1,6 @@
 // The ARCOS frame decoder's state machine and its resynchronisation.
 #include "wmaze/protocol/frame_decoder.hpp"
 
-#include "wmaze/protocol/checksum.hpp"
-
 namespace wmaze::protocol {
 
 const char* reject_cause_name(RejectCause cause) noexcept {
@@ -35,109 +33,123 @@ void FrameDecoder::make_room() noexcept {
   end_ = static_cast<Index>(end_ - shift);
 }
 
-inline std::uint16_t FrameDecoder::pair_sum_through(Index x) const noexcept {
-  const auto base = static_cast<Index>(x - x % kCheckpointEvery + x % 2);
-  std::uint16_t sum = checkpoints_[x / kCheckpointEvery][x % 2];
-  for (Index q = base + 2; q <= x; q = static_cast<Index>(q + 2)) {
-    sum = static_cast<std::uint16_t>(sum + ((buffer_[q] << 8) | buffer_[q + 1]));
-  }
+inline unsigned FrameDecoder::pair_sum_through(unsigned x) const noexcept {
+  const unsigned base = x - x % kCheckpointEvery + x % 2;
+  unsigned sum = checkpoints_[x / kCheckpointEvery][x % 2];
+  for (unsigned q = base + 2; q <= x; q += 2) sum += pair_at(q);
   return sum;
 }
 
-// The body (ID and data) starts at start_ + 3: its pairs begin at that parity, so their sum is the running
-// sum through its last whole pair less the one through start_ + 1. A candidate checked as its last byte
-// arrives (head_ == end_) takes the first from the running sums: its last whole pair is one or two pairs
+// The body (ID and data) starts at start + 3: its pairs begin at that parity, so their sum is the running
+// sum through its last whole pair less the one through start + 1. A candidate checked as its last byte
+// arrives (head_ == end) takes the first from the running sums: its last whole pair is one or two pairs
 // before the latest of its parity.
-inline bool FrameDecoder::checksum_matches() const noexcept {
-  const auto body = static_cast<Index>(start_ + kHeaderBytes);
-  const auto length = static_cast<Index>(end_ - body - kChecksumBytes);
-  const auto received = static_cast<std::uint16_t>((buffer_[end_ - 2] << 8) | buffer_[end_ - 1]);
-  std::uint16_t through_last_pair;
-  if (head_ != end_) {
-    through_last_pair = pair_sum_through(static_cast<Index>(body + 2 * (length / 2) - 2));  // start_ + 1 if none
+inline bool FrameDecoder::checksum_matches(unsigned start, unsigned end) const noexcept {
+  const auto length = static_cast<unsigned>(end - start - kHeaderBytes - kChecksumBytes);  // of the body, >= 1
+  const unsigned received = pair_at(end - 2);
+  unsigned sum;
+  if (head_ != end) {
+    sum = pair_sum_through(start + 1 + 2 * (length / 2));  // start + 1 when there is no whole pair
   } else if (length % 2 == 0) {  // the latest pair of that parity is the checksum itself
-    through_last_pair = static_cast<std::uint16_t>(running_sum_[(end_ - 2) % 2] - received);
+    sum = running_sum_[end % 2] - received;
   } else {  // ... or the last body byte and the checksum's high byte
-    const auto pair = static_cast<std::uint16_t>((buffer_[end_ - 3] << 8) | buffer_[end_ - 2]);
-    through_last_pair = static_cast<std::uint16_t>(running_sum_[(end_ - 3) % 2] - pair);
+    sum = running_sum_[(end - 3) % 2] - pair_at(end - 3);
   }
-  auto sum = static_cast<std::uint16_t>(through_last_pair - pair_sum_through(static_cast<Index>(start_ + 1)));
-  if (length % 2 != 0) sum = static_cast<std::uint16_t>(sum ^ buffer_[body + length - 1]);
-  return sum == received;
+  sum -= pair_sum_through(start + 1);
+  if (length % 2 != 0) sum ^= buffer_[end - 3];
+  return (sum & 0xFFFF) == received;
 }
 
 // Each state falls through to the next while the bytes it needs are already in the window, and a rejection
 // that only extends the pending span goes straight on to the next candidate: FA FB CC repeated takes one call
-// per candidate and reports nothing until it ends.
-bool FrameDecoder::step(DecoderEvent& e) noexcept {
-  for (;;) {
-    switch (state_) {
-      case State::kHunt:
-        if (cursor_ == head_) return false;
-        if (buffer_[cursor_] != kSync1) {
-          ++garbage_;
-          ++cursor_;
-          continue;
+// per candidate and reports nothing until it ends. The positions are worked on in locals, written back on
+// leaving, so that stores to the counters and to `e` do not make the compiler reload them.
+bool FrameDecoder::step(DecoderEvent& e, bool ended) noexcept {
+  static_assert(kHeaderBytes == 3 && kMaxCount < kSync1);
+  const unsigned head = head_;
+  unsigned cursor = cursor_;
+  unsigned start = start_;
+  unsigned end = end_;
+  std::uint32_t garbage = garbage_;
+  State state = state_;
+  // Rejects the candidate [start, extent_end) up to its next FA at or after `from`, where hunting resumes
+  // (the bytes before `from` are known not to be FA).
+  auto reject = [&](RejectCause cause, unsigned from, unsigned extent_end) {
+    unsigned keep = from;
+    while (keep < extent_end && buffer_[keep] != kSync1) ++keep;
+    cursor = keep;
+    state = State::kHunt;
+    return add_rejected(cause, keep - start, e);
+  };
+  auto end_garbage = [&] {
+    const std::uint32_t n = garbage;
+    garbage = 0;
+    return n != 0 && add_rejected(RejectCause::kGarbage, n, e);
+  };
+  const bool event = [&] {
+    for (;;) {
+      switch (state) {
+        case State::kHunt:
+          if (cursor == head) break;
+          if (buffer_[cursor] != kSync1) {
+            ++garbage;
+            ++cursor;
+            continue;
+          }
+          start = cursor++;
+          state = State::kExpectSync2;
+          if (end_garbage()) return true;
+          [[fallthrough]];
+        case State::kExpectSync2:
+          if (cursor == head) break;
+          if (buffer_[cursor++] != kSync2) {
+            if (reject(RejectCause::kBadHeader, start + 1, cursor)) return true;
+            continue;
+          }
+          state = State::kCount;
+          [[fallthrough]];
+        case State::kCount: {
+          if (cursor == head) break;
+          const unsigned count = buffer_[cursor++];
+          if (count < kMinCount || count > kMaxCount) {
+            if (reject(RejectCause::kBadCount, start + 2, cursor)) return true;
+            continue;
+          }
+          end = static_cast<unsigned>(start + kHeaderBytes + count);
+          state = State::kWhole;
+          [[fallthrough]];
         }
-        start_ = cursor_++;
-        state_ = State::kExpectSync2;
-        if (end_garbage(e)) return true;
-        [[fallthrough]];
-      case State::kExpectSync2:
-        if (cursor_ == head_) return false;
-        if (buffer_[cursor_++] != kSync2) {
-          if (reject(RejectCause::kBadHeader, cursor_, e)) return true;
-          continue;
+        case State::kWhole:
+          if (head < end) break;
+          if (!checksum_matches(start, end)) {
+            if (reject(RejectCause::kBadChecksum, start + 3, end)) return true;  // past FB and a count (< FA)
+            continue;
+          }
+          state = State::kGood;
+          if (take_pending(e)) return true;
+          [[fallthrough]];
+        case State::kGood: {
+          const std::size_t length = end - start;
+          ++counters_.frames;
+          counters_.frame_bytes += static_cast<std::uint32_t>(length);
+          e = {DecoderEvent::Kind::kFrame, RejectCause::kGarbage, length, std::span<const std::uint8_t>(&buffer_[start], length)};
+          cursor = end;
+          state = State::kHunt;
+          return true;
         }
-        state_ = State::kCount;
-        [[fallthrough]];
-      case State::kCount: {
-        if (cursor_ == head_) return false;
-        const std::uint8_t count = buffer_[cursor_++];
-        if (count < kMinCount || count > kMaxCount) {
-          if (reject(RejectCause::kBadCount, cursor_, e)) return true;
-          continue;
-        }
-        end_ = static_cast<Index>(start_ + kHeaderBytes + count);
-        state_ = State::kWhole;
-        [[fallthrough]];
       }
-      case State::kWhole:
-        if (head_ < end_) return false;
-        if (!checksum_matches()) {
-          if (reject(RejectCause::kBadChecksum, end_, e)) return true;
-          continue;
-        }
-        state_ = State::kGood;
-        if (take_pending(e)) return true;
-        [[fallthrough]];
-      case State::kGood: {
-        const std::size_t length = end_ - start_;
-        ++counters_.frames;
-        counters_.frame_bytes += static_cast<std::uint32_t>(length);
-        e = {DecoderEvent::Kind::kFrame, RejectCause::kGarbage, length, std::span<const std::uint8_t>(&buffer_[start_], length)};
-        cursor_ = end_;
-        state_ = State::kHunt;
-        return true;
-      }
+      // The window has run out in `state`.
+      if (!ended) return false;
+      if (state == State::kHunt) return end_garbage() || take_pending(e);
+      if (reject(RejectCause::kTruncated, start + 1, head)) return true;
     }
-  }
-}
-
-bool FrameDecoder::reject(RejectCause cause, Index extent_end, DecoderEvent& e) noexcept {
-  Index keep = start_ + 1;
-  while (keep < extent_end && buffer_[keep] != kSync1) ++keep;
-  const auto bytes = static_cast<std::uint32_t>(keep - start_);
-  cursor_ = keep;
-  state_ = State::kHunt;
-  return add_rejected(cause, bytes, e);
-}
-
-bool FrameDecoder::end_garbage(DecoderEvent& e) noexcept {
-  if (garbage_ == 0) return false;
-  const std::uint32_t n = garbage_;
-  garbage_ = 0;
-  return add_rejected(RejectCause::kGarbage, n, e);
+  }();
+  cursor_ = static_cast<Index>(cursor);
+  start_ = static_cast<Index>(start);
+  end_ = static_cast<Index>(end);
+  garbage_ = garbage;
+  state_ = state;
+  return event;
 }
 
 bool FrameDecoder::add_rejected(RejectCause cause, std::uint32_t bytes, DecoderEvent& e) noexcept {

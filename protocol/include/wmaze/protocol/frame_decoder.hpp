@@ -56,7 +56,8 @@ struct DecoderEvent {
 // The bytes since the candidate's FA stay in a buffer, with running sums of byte pairs checkpointed every 8
 // bytes, so each candidate's checksum takes a few additions whatever its length: a rescan costs one step per
 // candidate FA, not one per byte after it, and the worst case (FA FB CC repeated) is linear in the input.
-// It needs no more memory than the rescanning decoder did (the IR board has 2 KB of RAM for two of them).
+// A rejection of the pending span's cause only lengthens it, so that input costs one call per candidate and
+// no events. It needs no more memory than the rescanning decoder did (the IR board has 2 KB of RAM for two).
 // No heap, no time: call finish() at the end of the input or after an inter-byte timeout.
 class FrameDecoder {
  public:
@@ -64,15 +65,21 @@ class FrameDecoder {
   template <typename OnEvent>
   void feed(std::uint8_t byte, OnEvent&& on_event) {
     push(byte);
-    // The two commonest bytes take no call: noise while hunting, and a frame's inside before its end.
+    // The commonest bytes take no call: noise while hunting, a frame's inside before its end, and the FB after
+    // an FA (waiting for input, the machine has looked at every byte before this one).
     if (state_ == State::kHunt && byte != kSync1) {
       ++garbage_;
       ++cursor_;
       return;
     }
     if (state_ == State::kWhole && head_ < end_) return;
+    if (state_ == State::kExpectSync2 && byte == kSync2) {
+      ++cursor_;
+      state_ = State::kCount;
+      return;
+    }
     DecoderEvent e;
-    while (step(e)) on_event(e);
+    while (step(e, false)) on_event(e);
   }
 
   template <typename OnEvent>
@@ -84,12 +91,7 @@ class FrameDecoder {
   template <typename OnEvent>
   void finish(OnEvent&& on_event) {
     DecoderEvent e;
-    while (state_ != State::kHunt) {
-      if (reject(RejectCause::kTruncated, head_, e)) on_event(e);
-      while (step(e)) on_event(e);
-    }
-    if (end_garbage(e)) on_event(e);
-    if (take_pending(e)) on_event(e);
+    while (step(e, true)) on_event(e);
   }
 
   const DecoderCounters& counters() const noexcept { return counters_; }
@@ -118,17 +120,17 @@ class FrameDecoder {
     if (q % kCheckpointEvery < 2) checkpoints_[q / kCheckpointEvery][q % 2] = sum;
   }
   void make_room() noexcept;
-  // Runs the machine over the bytes in the window until it has an event for `e` (true) or needs more input.
-  bool step(DecoderEvent& e) noexcept;
-  // Rejects the candidate [start_, extent_end) up to its next FA, where hunting resumes. It and the garbage
-  // run below join the pending span when of its cause, else push it out into `e` (true) and become it.
-  bool reject(RejectCause cause, Index extent_end, DecoderEvent& e) noexcept;
-  bool end_garbage(DecoderEvent& e) noexcept;
+  // Runs the machine over the bytes in the window until it has an event for `e` (true) or needs more input
+  // (false). Once the input has `ended`, a candidate short of bytes is truncated, then the pending span goes.
+  bool step(DecoderEvent& e, bool ended) noexcept;
+  // Rejected bytes join the pending span when of its cause, else push it out into `e` (true) and become it.
   bool add_rejected(RejectCause cause, std::uint32_t bytes, DecoderEvent& e) noexcept;
   bool take_pending(DecoderEvent& e) noexcept;
-  // The sum (mod 2^16) of the pairs (b[q] << 8 | b[q + 1]) for q <= x, q = x mod 2, since the first byte.
-  std::uint16_t pair_sum_through(Index x) const noexcept;
-  bool checksum_matches() const noexcept;
+  // The sum (mod 2^16, in the low bits) of the pairs (b[q] << 8 | b[q + 1]) for q <= x, q = x mod 2, since
+  // the first byte.
+  unsigned pair_sum_through(unsigned x) const noexcept;
+  unsigned pair_at(unsigned q) const noexcept { return static_cast<unsigned>((buffer_[q] << 8) | buffer_[q + 1]); }
+  bool checksum_matches(unsigned start, unsigned end) const noexcept;
 
   State state_ = State::kHunt;
   std::array<std::uint8_t, kBuffer> buffer_{};

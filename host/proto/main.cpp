@@ -241,7 +241,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     const Direction direction = from == "robot" ? Direction::kRobot : from == "host" ? Direction::kHost : Direction::kAuto;
-    CaptureDecoder decoder(direction, [](const Json& j) { std::cout << j.dump() << '\n'; });
+    CaptureDecoder decoder(direction, [](const Json& j) { std::cout << j << '\n'; });  // streamed: a long span makes a long line
     const bool from_stdin = hex_words.empty() || (hex_words.size() == 1 && hex_words[0] == "-");
     if (!device.empty()) {
       if (!hex_words.empty()) throw UsageError("decode: give either hex bytes or --device, not both");

@@ -3,6 +3,7 @@
 #   ./run.sh            build, then the main job (wmaze train)
 #   ./run.sh test       build, then the whole test suite through ctest
 #   ./run.sh build      build only
+#   ./run.sh asan-input the tests labelled `input` under AddressSanitizer + UBSan (build-asan/, asan preset) only
 #   ./run.sh ARGS...    build, then build/bin/wmaze ARGS...
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")"
@@ -37,7 +38,19 @@ build() {
   cmake --build build -j "$(nproc)"
 }
 
+# The code that reads outside input, under the sanitizers: only what the `input` label runs is built.
+asan_input() {
+  [[ -f build-asan/CMakeCache.txt ]] || cmake --preset asan >/dev/null
+  cmake --build build-asan -j "$(nproc)" --target wmaze_input_tests
+  ctest --preset asan -L input -j "$(nproc)" "$@"
+}
+
 ensure_packages
+if [[ "${1:-}" == asan-input ]]; then
+  shift
+  asan_input "$@"
+  exit
+fi
 build
 
 case "${1:-}" in

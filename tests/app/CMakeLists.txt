@@ -11,5 +11,5 @@ if(TARGET wmaze_app)
     target_compile_options(app_tests PRIVATE -Wno-restrict)  # GCC bug 105329, as in host/app
   endif()
   include(GoogleTest)
-  gtest_discover_tests(app_tests)
+  gtest_discover_tests(app_tests DISCOVERY_TIMEOUT 60)
 endif()

@@ -9,7 +9,7 @@ target_link_libraries(vision_tests PRIVATE wmaze_render wmaze_vision wmaze_camer
 target_compile_definitions(vision_tests PRIVATE WMAZE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 wmaze_warnings(vision_tests)
 include(GoogleTest)
-gtest_discover_tests(vision_tests)
+gtest_discover_tests(vision_tests DISCOVERY_TIMEOUT 60)
 
 # Accuracy over a few hundred rendered poses across the lighting and noise ranges; prints its figures.
 add_executable(vision_accuracy_test accuracy_test.cpp)

@@ -10,6 +10,7 @@ const char* reject_cause_name(RejectCause cause) noexcept {
     case RejectCause::kBadCount: return "bad_count";
     case RejectCause::kBadChecksum: return "bad_checksum";
     case RejectCause::kTruncated: return "truncated";
+    case RejectCause::kTimedOut: return "timed_out";
   }
   return "unknown";
 }
@@ -141,7 +142,7 @@ bool FrameDecoder::step(DecoderEvent& e, bool ended) noexcept {
       // The window has run out in `state`.
       if (!ended) return false;
       if (state == State::kHunt) return end_garbage() || take_pending(e);
-      if (reject(RejectCause::kTruncated, start + 1, head)) return true;
+      if (reject(cut_cause_, start + 1, head)) return true;
     }
   }();
   cursor_ = static_cast<Index>(cursor);

@@ -262,6 +262,42 @@ TEST(Decoder, reject_cause_names_are_snake_case) {
   EXPECT_STREQ(wp::reject_cause_name(RejectCause::kBadCount), "bad_count");
   EXPECT_STREQ(wp::reject_cause_name(RejectCause::kBadChecksum), "bad_checksum");
   EXPECT_STREQ(wp::reject_cause_name(RejectCause::kTruncated), "truncated");
+  EXPECT_STREQ(wp::reject_cause_name(RejectCause::kTimedOut), "timed_out");
+}
+
+// A live link's inter-byte timeout: the candidate a corrupted count byte opened is dropped, what it swallowed is
+// decoded, and the decoder goes on as if nothing had happened.
+TEST(Decoder, time_out_abandons_the_frame_in_progress_finds_what_it_swallowed_and_goes_on) {
+  wp::FrameDecoder d;
+  std::vector<wp::DecoderEvent::Kind> kinds;
+  std::vector<Bytes> frames;
+  std::vector<RejectCause> causes;
+  const auto on = [&](const wp::DecoderEvent& e) {
+    kinds.push_back(e.kind);
+    if (e.kind == wp::DecoderEvent::Kind::kFrame) frames.emplace_back(e.data.begin(), e.data.end());
+    if (e.kind == wp::DecoderEvent::Kind::kRejected) causes.push_back(e.cause);
+  };
+  d.feed(concat({Bytes{0xFA, 0xFB, 0xC6, 0x0B, 0x3B, 40, 0}, kVel}), on);  // count 198: the VEL is inside it
+  EXPECT_TRUE(frames.empty());
+  EXPECT_FALSE(d.idle());
+  d.time_out(on);
+  ASSERT_EQ(frames.size(), 1U);
+  EXPECT_EQ(frames[0], kVel);
+  ASSERT_EQ(causes.size(), 1U);
+  EXPECT_EQ(causes[0], RejectCause::kTimedOut);
+  EXPECT_TRUE(d.idle());
+  EXPECT_EQ(d.counters().spans(RejectCause::kTimedOut), 1U);
+  EXPECT_EQ(d.counters().bytes(RejectCause::kTimedOut), 7U);
+  EXPECT_EQ(d.counters().spans(RejectCause::kTruncated), 0U);
+  // Decoding goes on: frames after it, split anyhow, and a timeout with nothing in progress reports nothing.
+  d.feed(Bytes(kSip.begin(), kSip.begin() + 5), on);
+  d.feed(Bytes(kSip.begin() + 5, kSip.end()), on);
+  ASSERT_EQ(frames.size(), 2U);
+  EXPECT_EQ(frames[1], kSip);
+  const std::size_t events = kinds.size();
+  d.time_out(on);
+  EXPECT_EQ(kinds.size(), events);
+  EXPECT_EQ(d.counters().frames, 2U);
 }
 
 }  // namespace

@@ -17,8 +17,9 @@ enum class RejectCause : std::uint8_t {
   kBadCount,     // byte count < 3 or > 204
   kBadChecksum,  // whole frame, checksum mismatch
   kTruncated,    // the input ended (finish()) inside a frame
+  kTimedOut,     // a live link fell silent (time_out()) inside a frame: the inter-byte timeout
 };
-inline constexpr std::size_t kRejectCauseCount = 5;
+inline constexpr std::size_t kRejectCauseCount = 6;
 // snake_case name, e.g. "bad_checksum".
 const char* reject_cause_name(RejectCause cause) noexcept;
 
@@ -58,7 +59,7 @@ struct DecoderEvent {
 // candidate FA, not one per byte after it, and the worst case (FA FB CC repeated) is linear in the input.
 // A rejection of the pending span's cause only lengthens it, so that input costs one call per candidate and
 // no events. It needs no more memory than the rescanning decoder did (the IR board has 2 KB of RAM for two).
-// No heap, no time: call finish() at the end of the input or after an inter-byte timeout.
+// No heap, no time: call finish() at the end of the input, time_out() after an inter-byte timeout.
 class FrameDecoder {
  public:
   // Feeds one byte; `on_event(const DecoderEvent&)` is called for each frame or span it completes.
@@ -90,8 +91,15 @@ class FrameDecoder {
   // Ends the input: a frame in progress is reported truncated (and its tail rescanned), the pending span reported.
   template <typename OnEvent>
   void finish(OnEvent&& on_event) {
-    DecoderEvent e;
-    while (step(e, true)) on_event(e);
+    end_input(RejectCause::kTruncated, on_event);
+  }
+  // The inter-byte timeout of a live link: as finish(), but a frame in progress is reported timed out, and
+  // decoding goes on with the next byte fed. A reader calls it when no byte has come for its timeout while the
+  // decoder is not idle(), so one corrupted count byte holds back what follows for at most that long: the
+  // frames received meanwhile are found again in the rescan of the abandoned candidate.
+  template <typename OnEvent>
+  void time_out(OnEvent&& on_event) {
+    end_input(RejectCause::kTimedOut, on_event);
   }
 
   const DecoderCounters& counters() const noexcept { return counters_; }
@@ -108,6 +116,12 @@ class FrameDecoder {
   static constexpr Index kCheckpointEvery = 8;
   static_assert(kBuffer >= kMaxFrameBytes + 2 * kCheckpointEvery && kBuffer % kCheckpointEvery == 0);
 
+  template <typename OnEvent>
+  void end_input(RejectCause cause, OnEvent& on_event) {
+    cut_cause_ = cause;
+    DecoderEvent e;
+    while (step(e, true)) on_event(e);
+  }
   // Stores the byte and the pair sum it completes, making room first when the buffer is full.
   void push(std::uint8_t byte) noexcept {
     if (head_ == kBuffer) make_room();
@@ -144,6 +158,7 @@ class FrameDecoder {
   std::uint32_t garbage_ = 0;        // the garbage run in progress
   std::uint32_t pending_bytes_ = 0;  // the rejected span not yet reported (0: none)
   RejectCause pending_cause_ = RejectCause::kGarbage;
+  RejectCause cut_cause_ = RejectCause::kTruncated;  // what an ended input makes of a frame in progress
   DecoderCounters counters_;
 };
 

@@ -31,7 +31,13 @@ Pose arc_end(const Pose& start, double speed_mps, double turn_rate_rps, double t
 
 double time_to_contact(const Scenario& scenario, const Pose& start, double speed_mps, double turn_rate_rps,
                        double t_max_s, double radius_m) {
-  if (speed_mps <= 0.0) return t_max_s;  // turning in place never moves the centre
+  if (speed_mps < 0.0) {
+    // Backwards the centre drives the same arc as a robot facing the other way driving forwards.
+    Pose reversed = start;
+    reversed.heading_rad += std::numbers::pi;
+    return time_to_contact(scenario, reversed, -speed_mps, turn_rate_rps, t_max_s, radius_m);
+  }
+  if (speed_mps == 0.0) return t_max_s;  // turning in place never moves the centre
   double best = t_max_s;
   const Vec2 p0{start.x_m, start.y_m};
   for (const Wall& w : scenario.walls) {

@@ -10,7 +10,8 @@ namespace wmaze::world {
 [[nodiscard]] Pose arc_end(const Pose& start, double speed_mps, double turn_rate_rps, double t_s);
 
 // Earliest time in [0, t_max_s] at which the robot's centre comes within radius_m of a wall line while
-// driving the arc; t_max_s itself when it never does. The start must be at least radius_m from every wall.
+// driving the arc (forwards or, speed < 0, backwards); t_max_s itself when it never does. The start must be at
+// least radius_m from every wall.
 [[nodiscard]] double time_to_contact(const Scenario& scenario, const Pose& start, double speed_mps,
                                      double turn_rate_rps, double t_max_s, double radius_m);
 

@@ -70,6 +70,21 @@ TEST(Kinematics, a_curved_move_into_a_wall_stops_at_the_first_touch) {
   }
 }
 
+// Backing up meets walls too (the simulated Pioneer used to reverse through them: its bumpers never fired).
+TEST(Kinematics, backing_into_a_wall_stops_with_the_body_touching_it) {
+  const Scenario s = testing::shipped("sim");
+  const Pose start{0.0, -5.0 + 0.4, std::numbers::pi / 2.0};  // 0.4 m from the south wall, its back to it
+  const double t = time_to_contact(s, start, -0.3, 0.0, 1.0, s.robot_radius_m);
+  EXPECT_NEAR(t, (0.4 - 0.25) / 0.3, 1e-12);
+  const Pose end = arc_end(start, -0.3, 0.0, t);
+  EXPECT_NEAR(s.clearance_m({end.x_m, end.y_m}), s.robot_radius_m, 1e-12);
+  const Pose curved{4.0 - 0.45, 0.0, std::numbers::pi - 0.5};  // backing towards the east wall, turning
+  const double tc = time_to_contact(s, curved, -0.3, 0.4, 1.0, s.robot_radius_m);
+  ASSERT_LT(tc, 1.0);
+  EXPECT_NEAR(4.0 - arc_end(curved, -0.3, 0.4, tc).x_m, s.robot_radius_m, 1e-9);
+  EXPECT_EQ(time_to_contact(s, {0.0, -4.7, -std::numbers::pi / 2.0}, -0.3, 0.0, 1.0, s.robot_radius_m), 1.0);  // away
+}
+
 TEST(Kinematics, a_move_along_a_wall_or_away_from_it_is_not_cut_short) {
   const Scenario s = testing::shipped("sim");
   EXPECT_EQ(time_to_contact(s, {0.0, -4.7, 0.0}, 0.3, 0.0, 1.0, s.robot_radius_m), 1.0);

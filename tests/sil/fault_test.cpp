@@ -125,12 +125,14 @@ void expect_the_floor_is_obeyed(const fs::path& folder) {
   }
 }
 
-// What clean runs give: learner seeds 2008-2012 without faults, 20 training episodes each. sim-run keeps
+// What clean runs give: learner seeds 2008-2019 without faults, 20 training episodes each. sim-run keeps
 // wmaze-sim's clock in lockstep with the host, so each of these runs, and each faulty run below with its fault
 // seed, is the same every time: a bound that holds holds on every machine. One run's own CI is not the bound:
 // learning is chaotic, so a fault's perturbation makes the run another draw from the distribution of runs, and
 // one clean run's CI of its 20 episodes left out 2 of 6 other clean seeds (34.3 [26.1, 42.5] against 29.5-41.7).
-// The bound is the 95 % prediction interval of one more run: mean +- t(0.975, n-1) sd sqrt(1 + 1/n).
+// The bound is the 95 % prediction interval of one more run: mean +- t(0.975, n-1) sd sqrt(1 + 1/n). Five seeds
+// estimated the spread too unsteadily: once the sonar arrays fired side by side, seeds 2008-2012 happened to
+// lie within 36.4-43.2 ([32.1, 48.3]), while twelve span 27.4-43.2 (sd 5.3).
 struct CleanRuns {
   std::vector<double> means;
   double low = 0.0, high = 0.0;
@@ -139,13 +141,19 @@ struct CleanRuns {
 
 const CleanRuns& clean_runs() {
   static const CleanRuns runs = [] {
-    constexpr std::array<int, 5> kSeeds{2008, 2009, 2010, 2011, 2012};
-    constexpr double kT975Df4 = 2.776;  // Student's t, 97.5 % quantile, 4 degrees of freedom
-    std::vector<std::future<ProgramRun>> pending;
-    for (const int seed : kSeeds) pending.push_back(std::async(std::launch::async, [seed] { return sim_run(seed, "", 0); }));
+    constexpr std::array<int, 12> kSeeds{2008, 2009, 2010, 2011, 2012, 2013, 2014, 2015, 2016, 2017, 2018, 2019};
+    constexpr double kT975Df11 = 2.201;  // Student's t, 97.5 % quantile, 11 degrees of freedom
+    // Four at a time (each is a wmaze and a wmaze-sim), in seed order.
+    std::vector<ProgramRun> done;
+    for (std::size_t first = 0; first < kSeeds.size(); first += 4) {
+      std::vector<std::future<ProgramRun>> pending;
+      for (std::size_t i = first; i < first + 4 && i < kSeeds.size(); ++i) {
+        pending.push_back(std::async(std::launch::async, [seed = kSeeds[i]] { return sim_run(seed, "", 0); }));
+      }
+      for (auto& f : pending) done.push_back(f.get());
+    }
     CleanRuns c;
-    for (auto& f : pending) {
-      const ProgramRun r = f.get();
+    for (const ProgramRun& r : done) {
       if (r.exit_code != 0) throw std::runtime_error("a clean run failed: " + r.err);
       const nlohmann::json t = phase(r.folder, "training");
       c.means.push_back(t.at("mean_moves").get<double>());
@@ -155,7 +163,7 @@ const CleanRuns& clean_runs() {
     double mean = 0.0, ss = 0.0;
     for (double m : c.means) mean += m / n;
     for (double m : c.means) ss += (m - mean) * (m - mean);
-    const double half = kT975Df4 * std::sqrt(ss / (n - 1.0)) * std::sqrt(1.0 + 1.0 / n);
+    const double half = kT975Df11 * std::sqrt(ss / (n - 1.0)) * std::sqrt(1.0 + 1.0 / n);
     c.low = mean - half;
     c.high = mean + half;
     return c;

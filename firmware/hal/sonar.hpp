@@ -14,9 +14,10 @@ class Sonar {
  public:
   // Number of transducers fitted (16 on a P3-DX with front and rear arrays).
   std::uint8_t discs() const { return do_discs(); }
-  // Starts a ping on one transducer; a new start abandons the previous one.
+  // Starts a ping on one transducer. A new start abandons the previous one of its array (discs 0-7, 8-15); a
+  // port with one echo line (the boards in firmware/ports) abandons any.
   void fire(std::uint8_t disc) { do_fire(disc); }
-  // The finished echo of the last fired disc, once; false while still ranging or when nothing was fired.
+  // A finished echo, once each (oldest first); false while still ranging or when nothing was fired.
   bool collect(SonarEcho& out) { return do_collect(out); }
 
  protected:

@@ -1,6 +1,8 @@
 // io::SerialPort: Asio's serial_port puts the device in raw mode on open; we add the baud and 8N1 explicitly.
 #include "io/serial_port.hpp"
 
+#include <sys/ioctl.h>
+
 #include <algorithm>
 
 #include <asio/connect.hpp>
@@ -70,6 +72,22 @@ void SerialPort::close() {
   if (!port_.is_open()) return;
   port_.cancel(ec);
   port_.close(ec);
+}
+
+std::size_t SerialPort::available() {
+  std::error_code ec;
+  asio::socket_base::bytes_readable command(true);
+  if (socket_.is_open()) {
+    socket_.io_control(command, ec);
+  } else if (port_.is_open()) {
+    // serial_port has no io_control; FIONREAD on its descriptor is what bytes_readable asks a socket.
+    int n = 0;
+    if (::ioctl(port_.native_handle(), FIONREAD, &n) == 0 && n > 0) return static_cast<std::size_t>(n);
+    return 0;
+  } else {
+    return 0;
+  }
+  return ec ? 0 : command.get();
 }
 
 void SerialPort::set_baud(unsigned baud) {

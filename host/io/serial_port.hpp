@@ -57,6 +57,8 @@ class SerialPort {
   // after which reading stops. Handlers run inside the io_context's run functions.
   void start_reading(OnBytes on_bytes, OnError on_error);
   [[nodiscard]] const std::error_code& last_error() const { return last_error_; }
+  // Bytes the device has ready that no read has taken yet (0 when closed or on error).
+  [[nodiscard]] std::size_t available();
   [[nodiscard]] std::uint64_t bytes_read() const { return bytes_read_; }
   [[nodiscard]] std::uint64_t bytes_written() const { return bytes_written_; }
 

@@ -322,6 +322,7 @@ void ArcosClient::on_sip(const protocol::StandardSip& sip, std::size_t frame_byt
   state_.moving = sip.moving;
   state_.flags = static_cast<std::uint16_t>(sip.flags);
   state_.motors_enabled = (sip.flags & 1) != 0;
+  state_.stall_bumpers = sip.stall_bumpers;
   state_.left_stalled = (sip.stall_bumpers & 0x1) != 0;
   state_.right_stalled = (sip.stall_bumpers & 0x100) != 0;
   state_.battery_v = static_cast<double>(sip.battery) / 10.0;

@@ -38,6 +38,7 @@ struct ArcosState {
   bool motors_enabled = false;
   bool left_stalled = false;
   bool right_stalled = false;
+  std::int64_t stall_bumpers = 0;  // the SIP's stall and bumper bits as sent (docs/arcos.md §4.1)
   std::uint16_t flags = 0;
   double battery_v = 0.0;
   // Latest reading of each disc (infinity until one arrives) and the SIP number it came in.

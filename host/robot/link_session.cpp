@@ -15,35 +15,60 @@ constexpr std::uint8_t kSipMoving = 0x33;
 }  // namespace
 
 LinkSession::LinkSession(asio::io_context& io, std::string device_kind)
-    : io_(io), work_(asio::make_work_guard(io)), kind_(std::move(device_kind)), port_(io) {}
+    : io_(io), work_(asio::make_work_guard(io)), kind_(std::move(device_kind)), port_(io), gap_timer_(io) {}
 
 void LinkSession::open(const std::string& path, unsigned baud) {
   close();
   port_.open(path, baud);
   decoder_ = protocol::FrameDecoder{};
+  gap_timer_.cancel();
   lost_ = false;
   pending_.clear();
   port_.start_reading([this](std::span<const std::uint8_t> bytes) { on_bytes(bytes); },
                       [this](const std::error_code&) { lost_ = true; });
 }
 
-void LinkSession::close() { port_.close(); }
+void LinkSession::close() {
+  gap_timer_.cancel();
+  port_.close();
+}
 
 void LinkSession::on_bytes(std::span<const std::uint8_t> bytes) {
   bytes_read_ += bytes.size();
-  decoder_.feed(bytes, [this](const protocol::DecoderEvent& e) {
-    if (e.kind == protocol::DecoderEvent::Kind::kRejected) {
-      stats_.rejected_bytes += e.bytes;
-      if (e.cause == protocol::RejectCause::kBadChecksum) ++stats_.bad_checksums;
-      return;
-    }
-    ++stats_.frames;
-    if (handshaking_) {
-      pending_.emplace_back(e.data.begin(), e.data.end());
-    } else if (on_frame_) {
-      on_frame_(e.frame());
-    }
+  const auto now = std::chrono::steady_clock::now();
+  const auto handle = [this](const protocol::DecoderEvent& e) { on_event(e); };
+  // The timer may not have run yet (a busy host): bytes after a silence begin afresh all the same.
+  if (inter_byte_timeout_.count() > 0 && !decoder_.idle() && now - last_bytes_at_ >= inter_byte_timeout_) {
+    decoder_.time_out(handle);
+  }
+  last_bytes_at_ = now;
+  decoder_.feed(bytes, handle);
+  watch_gap();
+}
+
+void LinkSession::watch_gap() {
+  if (inter_byte_timeout_.count() <= 0 || decoder_.idle()) return;
+  gap_timer_.expires_at(last_bytes_at_ + inter_byte_timeout_);
+  gap_timer_.async_wait([this](const std::error_code& ec) {
+    if (ec || decoder_.idle()) return;
+    // Bytes already waiting in the device (a descheduled host wakes to both) continue the frame: not a silence.
+    if (port_.available() > 0 || std::chrono::steady_clock::now() - last_bytes_at_ < inter_byte_timeout_) return;
+    decoder_.time_out([this](const protocol::DecoderEvent& e) { on_event(e); });
   });
+}
+
+void LinkSession::on_event(const protocol::DecoderEvent& e) {
+  if (e.kind == protocol::DecoderEvent::Kind::kRejected) {
+    stats_.rejected_bytes += e.bytes;
+    if (e.cause == protocol::RejectCause::kBadChecksum) ++stats_.bad_checksums;
+    return;
+  }
+  ++stats_.frames;
+  if (handshaking_) {
+    pending_.emplace_back(e.data.begin(), e.data.end());
+  } else if (on_frame_) {
+    on_frame_(e.frame());
+  }
 }
 
 bool LinkSession::send(std::span<const std::uint8_t> frame) {

@@ -13,6 +13,7 @@
 
 #include <asio/executor_work_guard.hpp>
 #include <asio/io_context.hpp>
+#include <asio/steady_timer.hpp>
 
 #include "io/serial_port.hpp"
 #include "wmaze/protocol/frame.hpp"
@@ -77,6 +78,10 @@ class LinkSession {
   DeviceIdentity handshake(const SessionOptions& options);
 
   void set_on_frame(OnFrame on_frame) { on_frame_ = std::move(on_frame); }
+  // A silence this long (wall time) inside a frame abandons it, counted as timed_out (0: never), as ARIA's
+  // receiver does after about 100 ms; the frames that came meanwhile are decoded again.
+  void set_inter_byte_timeout(std::chrono::milliseconds timeout) { inter_byte_timeout_ = timeout; }
+  [[nodiscard]] const protocol::DecoderCounters& decoder_counters() const { return decoder_.counters(); }
   bool send(std::span<const std::uint8_t> frame);
   bool send_command(std::uint8_t number);
   bool send_int(std::uint8_t number, std::int32_t value);
@@ -103,6 +108,9 @@ class LinkSession {
 
  private:
   void on_bytes(std::span<const std::uint8_t> bytes);
+  void on_event(const protocol::DecoderEvent& e);
+  // Arms the inter-byte timer while a frame is in progress.
+  void watch_gap();
   bool wait_frame(std::chrono::milliseconds timeout, std::vector<std::uint8_t>& frame);
 
   asio::io_context& io_;
@@ -110,6 +118,9 @@ class LinkSession {
   std::string kind_;
   io::SerialPort port_;
   protocol::FrameDecoder decoder_;
+  std::chrono::milliseconds inter_byte_timeout_{100};
+  std::chrono::steady_clock::time_point last_bytes_at_{};
+  asio::steady_timer gap_timer_;
   bool handshaking_ = false;
   std::deque<std::vector<std::uint8_t>> pending_;  // frames received during the handshake
   OnFrame on_frame_;

@@ -97,6 +97,8 @@ int main(int argc, char** argv) {
   std::uint64_t seed = 1;
   bool own_link_dir = false;
   bool lockstep = false;
+  std::string watchdog = "robot";
+  int inter_byte_timeout_ms = wmaze::firmware::link::kDefaultInterByteTimeoutMs;
   app.add_option("--link-dir", link_dir, "Make DIR/pioneer and DIR/ir symlinks to the ptys (and DIR/camera.sock, DIR/control.sock)");
   app.add_flag("--own-link-dir", own_link_dir,
                "Remove --link-dir when this program ends, however it ends (the caller made it for this run)");
@@ -117,6 +119,15 @@ int main(int argc, char** argv) {
   app.add_flag("--lockstep", lockstep,
                "With --speed max: the clock runs only as the host's 'idle' reports on the control socket allow, so "
                "one seed gives one run (wmaze sim-run does this; other clients leave the clock stopped)");
+  app.add_option("--watchdog", watchdog,
+                 "robot: the ARCOS watchdog (2 s without a packet stops the robot) counts robot time, as on a real "
+                 "Pioneer; wall: it counts wall time, for clients that refresh their commands by the wall clock "
+                 "(ARIA: every 500 ms) at --speed max (host firmware only; docs/sil.md)")
+      ->check(CLI::IsMember({"robot", "wall"}));
+  app.add_option("--inter-byte-timeout", inter_byte_timeout_ms,
+                 "A silence this long (ms of robot time) inside a frame abandons it, on both devices (0: never; "
+                 "host firmware only)")
+      ->check(CLI::Range(0, 60000));
   wmaze::cli::check_numbers(app);
   try {
     app.parse(argc, argv);
@@ -198,6 +209,13 @@ int main(int argc, char** argv) {
   o.body.noise_seed = seed;
   o.fault_seed = seed;
   o.lockstep = lockstep;
+  o.watchdog_wall = watchdog == "wall";
+  o.inter_byte_timeout_ms = inter_byte_timeout_ms;
+  if ((o.watchdog_wall || inter_byte_timeout_ms != wmaze::firmware::link::kDefaultInterByteTimeoutMs) && firmware != "host") {
+    std::cerr << "wmaze-sim: --watchdog wall and --inter-byte-timeout need --firmware host (the images keep their "
+                 "robot-time watchdog and their 100 ms timeout)\n";
+    return 2;
+  }
   if (lockstep && (o.speed > 0.0 || firmware != "host" || tcp_port > 0)) {
     std::cerr << "wmaze-sim: --lockstep needs --speed max and --firmware host, without --tcp\n";
     return 2;

@@ -73,6 +73,31 @@ void RobotBody::step(double dt_s) {
   left_mm_ += dl * 1000.0;
   right_mm_ += dr * 1000.0;
   status_.left_stalled = status_.right_stalled = blocked;
+  status_.front_bumpers = 0;
+  status_.rear_bumpers = 0;
+  if (blocked) press_bumpers();
+}
+
+// The body pushes against every wall it touches: the bumper segment facing each contact is pressed. Five at the
+// front, spread over the half facing forward from the left (bit 0) to the right (bit 4), as the front sonar
+// discs are numbered; five at the back from the right (bit 0) round to the left (bit 4), as the rear discs are.
+void RobotBody::press_bumpers() {
+  constexpr double kTouchM = 1e-4;
+  constexpr int kSegments = 5;
+  for (const world::Wall& w : scenario_->walls) {
+    const double d = w.inward_normal.x * pose_.x_m + w.inward_normal.y * pose_.y_m - w.offset_m;
+    if (d > scenario_->robot_radius_m + kTouchM) continue;
+    // Where the wall is, seen from the robot: against its inward normal; in degrees, 0 ahead, + to the left.
+    const double rel = world::wrap_angle(std::atan2(-w.inward_normal.y, -w.inward_normal.x) - pose_.heading_rad) / kDeg;
+    if (std::abs(rel) <= 90.0) {
+      const int i = std::clamp(static_cast<int>((90.0 - rel) / (180.0 / kSegments)), 0, kSegments - 1);
+      status_.front_bumpers = static_cast<std::uint8_t>(status_.front_bumpers | 1u << i);
+    } else {
+      const double round = rel < 0.0 ? -rel - 90.0 : 270.0 - rel;  // 0 at the right, 90 behind, 180 at the left
+      const int i = std::clamp(static_cast<int>(round / (180.0 / kSegments)), 0, kSegments - 1);
+      status_.rear_bumpers = static_cast<std::uint8_t>(status_.rear_bumpers | 1u << i);
+    }
+  }
 }
 
 hal::EncoderCounts RobotBody::do_counts() const {

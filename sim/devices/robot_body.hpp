@@ -49,6 +49,9 @@ class RobotBody final : public hal::Drive,
   [[nodiscard]] bool enabled() const { return enabled_; }
   [[nodiscard]] hal::WheelSpeeds commanded() const { return commanded_; }
   [[nodiscard]] bool stalled() const { return status_.left_stalled; }
+  // Bumper segments pressed against a wall now (bit i = segment i, five each; see press_bumpers).
+  [[nodiscard]] std::uint8_t front_bumpers() const { return status_.front_bumpers; }
+  [[nodiscard]] std::uint8_t rear_bumpers() const { return status_.rear_bumpers; }
   [[nodiscard]] double travelled_m() const { return travelled_m_; }
 
   // Range the disc would echo at the current pose, metres (the cone's nearest wall, capped).
@@ -89,7 +92,9 @@ class RobotBody final : public hal::Drive,
   // arcos::SimHook
   void do_command(const firmware::link::Command& command, firmware::link::Link& link) override;
   void do_after_sip(firmware::link::Link& link) override;
+  void do_session_reset() override { simstat_mode_ = 0; }
   void send_simstat(firmware::link::Link& link);
+  void press_bumpers();
 
   const world::Scenario* scenario_;
   BodyOptions options_;

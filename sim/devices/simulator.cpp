@@ -114,6 +114,16 @@ Simulator::Simulator(SimOptions options) : options_(std::move(options)), finder_
     for (Port& p : ports_) p.uart->set_lockstep(true);
   }
   body_->set_intervals(sip_ms, speed > 0 ? static_cast<std::uint16_t>(std::lround(sip_ms / speed)) : 0);
+  if ((options_.watchdog_wall || options_.inter_byte_timeout_ms != firmware::link::kDefaultInterByteTimeoutMs) &&
+      options_.firmware != "host") {
+    throw std::invalid_argument("--watchdog wall and --inter-byte-timeout need --firmware host (the images keep their own)");
+  }
+  if (options_.inter_byte_timeout_ms < 0 || options_.inter_byte_timeout_ms > 60000)
+    throw std::invalid_argument("--inter-byte-timeout: want 0 (never) to 60000 ms");
+  server_->set_inter_byte_timeout_ms(static_cast<std::uint16_t>(options_.inter_byte_timeout_ms));
+  board_->set_inter_byte_timeout_ms(static_cast<std::uint16_t>(options_.inter_byte_timeout_ms));
+  server_->set_external_watchdog(options_.watchdog_wall);
+  watchdog_frame_wall_ms_ = wall_ms();
 }
 
 Simulator::~Simulator() {
@@ -205,6 +215,16 @@ void Simulator::tick() {
   server_->tick(now_ms_);
   board_->tick(now_ms_);
   for (Port& p : ports_) p.uart->flush_delayed();
+  if (options_.watchdog_wall) {
+    const std::uint32_t frames = server_->link().decoder_counters().frames;
+    const std::int64_t wall = wall_ms();
+    if (frames != watchdog_frames_) {
+      watchdog_frames_ = frames;
+      watchdog_frame_wall_ms_ = wall;
+    } else if (wall - watchdog_frame_wall_ms_ > server_->params().watchdog_ms) {
+      server_->trip_watchdog();
+    }
+  }
 }
 
 DeviceCounters Simulator::counters(Device d) const {

@@ -43,6 +43,11 @@ struct SimOptions {
   // --speed max --lockstep: the clock runs only as the host's reports on the control socket allow (lockstep.hpp);
   // it does not run at all before the first report.
   bool lockstep = false;
+  // The ARCOS watchdog in wall time (host firmware only): for clients that refresh their commands by a wall
+  // clock (ARIA: every 500 ms) at --speed max, where the 2 s of robot time pass between two refreshes.
+  bool watchdog_wall = false;
+  // The firmware links' inter-byte timeout, board ms (host firmware only; the images have the default).
+  int inter_byte_timeout_ms = firmware::link::kDefaultInterByteTimeoutMs;
   // "host": the cores through the host port; "qemu:<board>": the cross images under qemu-system-arm.
   std::string firmware = "host";
   std::string qemu_program;    // empty: qemu-system-arm from PATH
@@ -134,6 +139,9 @@ class Simulator {
   world::BlobFinder finder_;
   std::unique_ptr<CameraServer> camera_server_;  // the camera socket's answers (F, I, C)
   std::uint32_t now_ms_ = 0;
+  // --watchdog wall: the Pioneer link's good frames so far, and the wall time the count last changed.
+  std::uint32_t watchdog_frames_ = 0;
+  std::int64_t watchdog_frame_wall_ms_ = 0;
   std::string dir_;
   bool own_dir_ = false;
   std::string camera_path_, control_path_;

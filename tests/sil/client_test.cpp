@@ -481,5 +481,35 @@ TEST(SerialPort, a_pty_is_put_in_raw_mode) {
   ::close(master);
 }
 
+
+// The host's receiver has the inter-byte timeout too: a frame a corrupted count byte left open is abandoned
+// after 100 ms of silence, and the SIP it swallowed is delivered then (without it: never, until 198 more bytes).
+TEST(LinkSession, a_frame_left_open_by_a_corrupted_count_byte_is_abandoned_after_the_inter_byte_timeout) {
+  int master = -1, slave = -1;
+  std::array<char, 128> name{};
+  termios raw{};
+  ::cfmakeraw(&raw);
+  ASSERT_EQ(::openpty(&master, &slave, name.data(), &raw, nullptr), 0);
+  asio::io_context io;
+  robot::LinkSession session(io, "test");
+  std::vector<std::vector<std::uint8_t>> frames;
+  session.set_on_frame([&](const protocol::FrameView& f) { frames.emplace_back(f.bytes().begin(), f.bytes().end()); });
+  session.open(name.data(), 9600);
+  const std::vector<std::uint8_t> vel{0xFA, 0xFB, 0x06, 0x0B, 0x1B, 0x64, 0x00, 0x6F, 0x1B};
+  std::vector<std::uint8_t> bytes{0xFA, 0xFB, 0xC6, 0x0B, 0x3B, 40, 0};  // count 198
+  bytes.insert(bytes.end(), vel.begin(), vel.end());
+  const auto sent = std::chrono::steady_clock::now();
+  ASSERT_EQ(::write(master, bytes.data(), bytes.size()), static_cast<ssize_t>(bytes.size()));
+  session.run_until([&] { return !frames.empty(); }, milliseconds(2000));
+  const auto waited = std::chrono::steady_clock::now() - sent;
+  ASSERT_EQ(frames.size(), 1u);
+  EXPECT_EQ(frames[0], vel);
+  EXPECT_GE(waited, milliseconds(95));  // held until the silence, not released by chance
+  EXPECT_EQ(session.decoder_counters().spans(protocol::RejectCause::kTimedOut), 1u);
+  session.close();
+  ::close(slave);
+  ::close(master);
+}
+
 }  // namespace
 }  // namespace wmaze

@@ -271,12 +271,12 @@ TEST(SimConformance, each_sip_carries_only_new_sonar_readings) {
       EXPECT_EQ(++in_this[r.number], 1) << "disc " << int(r.number) << " twice in one SIP";
       ++seen[r.number];
     }
-    EXPECT_LE(s.sonar_count, 3u);  // one disc every 40 ms: at most 3 new readings per 100 ms SIP
+    EXPECT_LE(s.sonar_count, 6u);  // one disc per array every 40 ms: five (at most six) per 100 ms SIP
     total += s.sonar_count;
   }
-  // 4 s of firing at 40 ms: about 100 readings, every disc several times, none re-sent.
-  EXPECT_NEAR(static_cast<double>(total), 100.0, 4.0);
-  for (int d = 0; d < 16; ++d) EXPECT_GE(seen[static_cast<std::size_t>(d)], 5) << "disc " << d;
+  // 4 s of firing, two discs per 40 ms: about 200 readings, every disc 12 or 13 times, none re-sent.
+  EXPECT_NEAR(static_cast<double>(total), 200.0, 6.0);
+  for (int d = 0; d < 16; ++d) EXPECT_GE(seen[static_cast<std::size_t>(d)], 11) << "disc " << d;
 }
 
 TEST(SimConformance, vel2_drives_the_wheels_in_both_encodings) {
@@ -294,6 +294,165 @@ TEST(SimConformance, vel2_drives_the_wheels_in_both_encodings) {
     EXPECT_NEAR(c.state().left_mps, -0.100, 0.002);
     EXPECT_NEAR(c.state().right_mps, 0.200, 0.002);
   }
+}
+
+// --- what real ARIA clients found (each failed before its fix) ---
+
+// SIMSTAT 2 left on by one client used to follow every SIP of the next one (ARIA: "No packet handler wanted
+// packet with ID: 0x62"). Everything a client asked for ends with its session.
+TEST_P(SimHandshake, every_stream_a_client_asked_for_ends_with_its_session) {
+  auto sim = start_sim();
+  {
+    RawClient first(sim->pioneer());
+    first.handshake();
+    first.write(frame(1, int_arg(1)));
+    ASSERT_EQ(first.sips(1).size(), 1u);
+    first.write(frame(protocol::command::kSimStat, int_arg(2)));
+    first.write(frame(protocol::command::kEncoder, int_arg(2)));
+    first.write(frame(protocol::command::kIoRequest, int_arg(2)));
+    first.write(frame(protocol::command::kSonar, int_arg(0)));
+    first.write(frame(protocol::command::kEnable, int_arg(1)));
+    first.write(frame(protocol::command::kRVel, int_arg(20)));
+    first.sips(10);
+    int simstats = 0, encoders = 0, ios = 0;
+    for (const Bytes& f : first.frames) {
+      simstats += f[3] == 0x62;
+      encoders += f[3] == 0x90;
+      ios += f[3] == 0xF0;
+    }
+    ASSERT_GE(simstats, 5);
+    ASSERT_GE(encoders, 5);
+    ASSERT_GE(ios, 5);
+    first.write(frame(2));  // CLOSE
+    first.settle(milliseconds(200));
+  }
+  RawClient next(sim->pioneer());
+  next.handshake();
+  next.write(frame(1, int_arg(1)));
+  const auto sips = next.sips(20);
+  ASSERT_EQ(sips.size(), 20u);
+  for (const Bytes& f : next.frames) {
+    const std::uint8_t id = f[3];
+    EXPECT_TRUE(id <= 2 || id == 0x32 || id == 0x33) << "packet 0x" << std::hex << int(id) << " nobody asked for";
+  }
+  for (const auto& s : sips) {
+    EXPECT_EQ(s.flags & 0x1, 0) << "motors enabled";
+    EXPECT_EQ(s.flags & 0x6, 0x6) << "sonar arrays";
+    EXPECT_EQ(s.rot_vel, 0);
+  }
+}
+
+// One corrupted count byte made the device's decoder hold every later command until 204 bytes had come (3.9 s
+// with ARIA's traffic). The inter-byte timeout (100 ms of robot time) bounds what it costs.
+TEST_P(SimFaults, a_corrupted_count_byte_holds_the_next_command_for_at_most_the_inter_byte_timeout) {
+  auto sim = start_sim({"--speed", "1"});
+  RawClient c(sim->pioneer());
+  c.handshake();
+  c.write(frame(1, int_arg(1)));
+  ASSERT_EQ(c.sips(2).size(), 2u);
+  c.write(frame(protocol::command::kEnable, int_arg(1)));
+  c.write(frame(protocol::command::kSetRa, int_arg(500)));
+  ASSERT_EQ(c.sips(2).size(), 2u);
+  // RVEL 40 with its count byte hit (0x06 -> 0xC6: 198 bytes to wait for), then a good RVEL 30 right behind it.
+  c.write(Bytes{0xFA, 0xFB, 0xC6, protocol::command::kRVel, 0x3B, 40, 0});
+  c.write(frame(protocol::command::kRVel, int_arg(30)));
+  // Before the timeout the device would sit on RVEL 30 until the watchdog: here it turns within a few SIPs
+  // (100 ms timeout, one 100 ms SIP cycle, 60 ms of acceleration at 500 deg/s^2).
+  int sips_until_turning = 0;
+  for (; sips_until_turning < 20; ++sips_until_turning) {
+    const auto s = c.sips(1);
+    ASSERT_EQ(s.size(), 1u);
+    if (s[0].rot_vel > 250) break;
+  }
+  EXPECT_LE(sips_until_turning, 4);
+  // The host port's decoder counts it (under QEMU the board's own counters stay on the board).
+  if (!qemu()) {
+    EXPECT_GE(stat(*sim)["pioneer"]["rejected_bytes"].get<int>(), 7);
+  }
+}
+
+// Driving into a wall set the stall bits but never the bumpers, though CONFIG says 5 front and 5 rear.
+TEST_P(SimWorld, pushing_against_a_wall_presses_the_bumper_segment_that_faces_it) {
+  auto sim = start_sim();
+  asio::io_context io;
+  robot::ArcosClient c(io);
+  c.connect(sim->pioneer());
+  // Drives at v until three SIPs in a row show both stalls; returns the last one's stall and bumper bits.
+  const auto push = [&](double v) -> std::int64_t {
+    c.vel(v);
+    int stalled = 0;
+    for (int i = 0; i < 80 && stalled < 3; ++i) {
+      if (!c.wait_sips(1)) break;
+      stalled = (c.state().stall_bumpers & 0x0101) == 0x0101 ? stalled + 1 : 0;
+    }
+    const std::int64_t bits = c.state().stall_bumpers;
+    c.e_stop();
+    c.wait_sips(3);
+    return bits;
+  };
+  c.sim_set_pose(3.4, 0.0, 0.0);  // facing the east wall (x = 4) head on
+  c.wait_sips(2);
+  const std::int64_t ahead = push(0.3);
+  EXPECT_EQ(ahead, 0x0101 | (0x04 << 9)) << std::hex << ahead;  // both stalls, the middle front segment
+  EXPECT_EQ(c.state().stall_bumpers, 0) << "no longer pushing";
+  // Backing into it with the heading at 135 degrees: the wall is behind on the right, at -135 degrees, which is
+  // the second rear segment (bits 1-5 run from the right round to the left).
+  c.sim_set_pose(3.4, 0.0, 3.0 * std::numbers::pi / 4.0);
+  c.wait_sips(2);
+  const std::int64_t behind = push(-0.3);
+  EXPECT_EQ(behind, 0x0101 | (0x02 << 1)) << std::hex << behind;
+}
+
+// The P3-DX fires its front and rear arrays side by side, one disc each every 40 ms: each disc of the ring is
+// read every 320 ms (it was 640 ms, one disc at a time round the ring).
+TEST_P(SimWorld, each_sonar_disc_is_read_every_320_ms) {
+  auto sim = start_sim();
+  RawClient c(sim->pioneer());
+  c.handshake();
+  c.write(frame(1, int_arg(1)));
+  ASSERT_EQ(c.sips(5).size(), 5u);
+  const auto sips = c.sips(32);  // 3.2 s: ten sweeps
+  ASSERT_EQ(sips.size(), 32u);
+  std::array<std::vector<int>, 16> at{};  // SIP index of each reading, per disc
+  for (std::size_t i = 0; i < sips.size(); ++i)
+    for (const auto& r : sips[i].readings()) at[r.number].push_back(static_cast<int>(i));
+  for (int d = 0; d < 16; ++d) {
+    const auto& a = at[static_cast<std::size_t>(d)];
+    EXPECT_GE(a.size(), 9u) << "disc " << d;
+    for (std::size_t k = 1; k < a.size(); ++k) EXPECT_LE(a[k] - a[k - 1], 4) << "disc " << d;  // <= 400 ms apart
+  }
+}
+
+// --speed max with a client that refreshes by the wall clock (ARIA, every 500 ms) tripped the 2 s robot-time
+// watchdog between refreshes, so the robot moved in bursts. --watchdog wall keeps it moving.
+TEST(SimWatchdog, at_max_speed_a_wall_paced_client_keeps_the_robot_moving_with_the_wall_watchdog) {
+  const auto share_stopped = [](std::vector<std::string> args) {
+    auto sim = start_sim(args);
+    RawClient c(sim->pioneer());
+    c.handshake();
+    c.write(frame(1, int_arg(1)));
+    c.sips(2);
+    c.write(frame(protocol::command::kEnable, int_arg(1)));
+    c.write(frame(protocol::command::kRVel, int_arg(30)));
+    const auto start = std::chrono::steady_clock::now();
+    int counted = 0, stopped = 0;
+    for (auto t = start; t - start < milliseconds(2600); t = std::chrono::steady_clock::now()) {
+      c.write(frame(0));  // PULSE, as ARIA refreshes: every 500 ms of wall time
+      const auto until = t + milliseconds(500);
+      while (std::chrono::steady_clock::now() < until) {
+        const auto s = c.sips(1);
+        if (s.empty()) break;
+        if (t - start < milliseconds(500)) continue;  // the first refresh period: accelerating
+        ++counted;
+        stopped += s[0].rot_vel < 250;
+      }
+    }
+    EXPECT_GT(counted, 100);
+    std::printf("watchdog %s: %d of %d SIPs show the robot stopped\n", args.size() > 2 ? "wall" : "robot", stopped, counted);
+    return counted > 0 ? static_cast<double>(stopped) / counted : 1.0;
+  };
+  EXPECT_GT(share_stopped({"--speed", "max"}), 0.5);  // the robot-time watchdog: stopped most of the time
+  EXPECT_EQ(share_stopped({"--speed", "max", "--watchdog", "wall"}), 0.0);
 }
 
 // --- motion, odometry, sonar, IR against the simulated world ---

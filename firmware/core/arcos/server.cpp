@@ -65,6 +65,8 @@ void Server::reset_session() {
   pid_ = {40, 20, 0, 40, 20, 0};
   encoder_stream_ = Stream::kOff;
   io_stream_ = Stream::kOff;
+  // The board's streams too: a SIMSTAT stream left on by one client would follow every SIP of the next.
+  if (sim_hook_ != nullptr) sim_hook_->session_reset();
 }
 
 void Server::on_open(std::uint32_t now_ms) {
@@ -160,6 +162,12 @@ void Server::on_command(const link::Command& c, std::uint32_t) {
   }
 }
 
+void Server::trip_watchdog() {
+  if (watchdog_tripped_ || !link_.is_open()) return;
+  watchdog_tripped_ = true;  // no packet for the watchdog time: stop, keep the setpoints
+  motion_.hold(true);
+}
+
 bool Server::bump_stalled(const hal::DriveStatus& status) const {
   return ((bump_stall_ & 1) != 0 && status.front_bumpers != 0) || ((bump_stall_ & 2) != 0 && status.rear_bumpers != 0);
 }
@@ -177,10 +185,7 @@ void Server::tick(std::uint32_t now_ms) {
     dev_.drive.command({});
     return;
   }
-  if (!watchdog_tripped_ && now_ms - link_.last_packet_ms() > params_.watchdog_ms) {
-    watchdog_tripped_ = true;  // no packet for the watchdog time: stop, keep the setpoints
-    motion_.hold(true);
-  }
+  if (!external_watchdog_ && now_ms - link_.last_packet_ms() > params_.watchdog_ms) trip_watchdog();
   if (bump_stalled(status)) motion_.e_stop();
 
   const hal::WheelSpeeds wheels = motion_.step(static_cast<float>(dt_ms) * 0.001f, pose());

@@ -24,6 +24,8 @@ class SimHook {
   void command(const link::Command& command, link::Link& link) { do_command(command, link); }
   // Called right after every standard SIP (SIM_STAT 2 wants one SIMSTAT per SIP).
   void after_sip(link::Link& link) { do_after_sip(link); }
+  // A session begins or ends (OPEN, CLOSE): what a client asked for (the SIMSTAT stream) ends with it.
+  void session_reset() { do_session_reset(); }
 
  protected:
   SimHook() = default;
@@ -34,6 +36,7 @@ class SimHook {
  private:
   virtual void do_command(const link::Command& command, link::Link& link) = 0;
   virtual void do_after_sip(link::Link& link) = 0;
+  virtual void do_session_reset() = 0;
 };
 
 struct Devices {
@@ -59,6 +62,13 @@ class Server {
   void on_command(const link::Command& command, std::uint32_t now_ms);
 
   const link::Link& link() const { return link_; }
+  // The inter-byte timeout of the client link, board ms (link::Link::set_inter_byte_timeout_ms).
+  void set_inter_byte_timeout_ms(std::uint16_t ms) { link_.set_inter_byte_timeout_ms(ms); }
+  // The board measures the watchdog in a clock of its own (the simulator's wall clock, for clients that pace
+  // themselves by it at --speed max): tick() stops tripping it, trip_watchdog() does.
+  void set_external_watchdog(bool on) { external_watchdog_ = on; }
+  // Holds the robot as a watchdog trip does, until the next command (nothing when closed or already tripped).
+  void trip_watchdog();
   const Motion& motion() const { return motion_; }
   const Odometry& odometry() const { return odometry_; }
   const Params& params() const { return params_; }
@@ -91,6 +101,7 @@ class Server {
 
   bool motors_enabled_ = false;
   bool watchdog_tripped_ = false;
+  bool external_watchdog_ = false;
   bool ticked_ = false;
   std::uint32_t last_tick_ms_ = 0;
   std::uint32_t next_sip_ms_ = 0;

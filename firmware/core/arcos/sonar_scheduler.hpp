@@ -1,4 +1,5 @@
-// arcos::SonarScheduler: fires the discs in the POLLING order, one every SONARCYCLE ms, and keeps the new readings.
+// arcos::SonarScheduler: fires each array's discs in the POLLING order, one per array every SONARCYCLE ms (the
+// arrays half a cycle apart), and keeps the new readings.
 #pragma once
 
 #include <array>
@@ -35,16 +36,20 @@ class SonarScheduler {
  private:
   bool disc_enabled(std::uint8_t disc) const { return (enabled_arrays_ >> (disc / 8)) & 1u; }
   void record(const hal::SonarEcho& echo);
+  // Fires the next enabled disc of `array` in the sequence; false when it has none.
+  bool fire_next(std::size_t array);
+
+  static constexpr std::size_t kArrays = 2;  // front (discs 0-7) and rear (8-15), as on a P3-DX
 
   hal::Sonar* sonar_;
   std::array<std::uint8_t, kMaxDiscs> order_{};
   std::size_t order_count_ = 0;
-  std::size_t next_ = 0;
+  std::array<std::size_t, kArrays> next_{};  // per array: where in the sequence to look for its next disc
+  std::size_t slot_ = 0;                      // the array whose turn is next
+  std::uint32_t cycle_start_ms_ = 0;
   std::uint8_t enabled_arrays_ = 0;
   std::uint16_t cycle_ms_ = 40;
   bool started_ = false;
-  bool pinging_ = false;
-  std::uint32_t next_fire_ms_ = 0;
   std::array<hal::SonarEcho, kMaxDiscs> fresh_{};
   std::size_t fresh_count_ = 0;
 };

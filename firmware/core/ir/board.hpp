@@ -32,6 +32,8 @@ class Board {
   void on_command(const link::Command& command, std::uint32_t now_ms);
 
   const link::Link& link() const { return link_; }
+  // The inter-byte timeout of the client link, board ms (link::Link::set_inter_byte_timeout_ms).
+  void set_inter_byte_timeout_ms(std::uint16_t ms) { link_.set_inter_byte_timeout_ms(ms); }
   const BoardConfig& config() const { return config_; }
   const DetectorState& state() const { return detector_.state(); }
   const std::array<std::uint8_t, kSensorCount>& levels() const { return levels_; }

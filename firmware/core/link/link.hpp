@@ -14,6 +14,8 @@ namespace wmaze::firmware::link {
 inline constexpr std::uint8_t kSync0 = 0;  // PULSE once open
 inline constexpr std::uint8_t kSync1 = 1;  // OPEN once synchronised
 inline constexpr std::uint8_t kSync2 = 2;  // CLOSE once synchronised (or with an argument, in any state)
+// A silence this long (board ms) inside a frame abandons it: ARIA's receiver gives up after about 100 ms.
+inline constexpr std::uint16_t kDefaultInterByteTimeoutMs = 100;
 
 // The three NUL-terminated strings of the SYNC2 reply; each at most 19 characters (p2os copies into char[20]).
 struct Identity {
@@ -44,19 +46,29 @@ class Link {
   Link(hal::Uart& uart, const Identity& identity) : uart_(&uart), identity_(&identity) {}
 
   // Reads what the UART has, runs the handshake, and hands every command received while open to `core`.
+  // A frame still incomplete after the inter-byte timeout is abandoned (counted as timed_out) and the bytes
+  // after its FA are decoded again, so one corrupted count byte delays the commands behind it by at most that.
   template <typename Core>
   void poll(std::uint32_t now_ms, Core& core) {
+    auto on_event = [&](const protocol::DecoderEvent& event) {
+      if (event.kind == protocol::DecoderEvent::Kind::kFrame) handle(event.frame(), now_ms, core);
+    };
     std::array<std::uint8_t, 16> chunk;
-    for (;;) {
+    for (bool first = true;; first = false) {
       const std::size_t n = uart_->read(chunk);
-      if (n == 0) return;
-      for (std::size_t i = 0; i < n; ++i) {
-        decoder_.feed(chunk[i], [&](const protocol::DecoderEvent& event) {
-          if (event.kind == protocol::DecoderEvent::Kind::kFrame) handle(event.frame(), now_ms, core);
-        });
+      // Checked before new bytes too: after a silence they begin afresh rather than complete the old frame.
+      if (first && inter_byte_timeout_ms_ != 0 && !decoder_.idle() && now_ms - last_byte_ms_ >= inter_byte_timeout_ms_) {
+        decoder_.time_out(on_event);
       }
+      if (n == 0) return;
+      last_byte_ms_ = now_ms;
+      for (std::size_t i = 0; i < n; ++i) decoder_.feed(chunk[i], on_event);
     }
   }
+
+  // The silence inside a frame after which it is abandoned, in board ms (0: never; ARIA gives up after ~100).
+  void set_inter_byte_timeout_ms(std::uint16_t ms) { inter_byte_timeout_ms_ = ms; }
+  std::uint16_t inter_byte_timeout_ms() const { return inter_byte_timeout_ms_; }
 
   // Sends one frame built with protocol::PacketWriter; false (and counted) if the UART could not take it whole.
   bool send(std::span<const std::uint8_t> frame);
@@ -94,6 +106,8 @@ class Link {
   protocol::FrameDecoder decoder_;
   State state_ = State::kWaitSync0;
   std::uint32_t last_packet_ms_ = 0;
+  std::uint32_t last_byte_ms_ = 0;
+  std::uint16_t inter_byte_timeout_ms_ = kDefaultInterByteTimeoutMs;
   LinkCounters counters_;
 };
 

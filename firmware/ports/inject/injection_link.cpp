@@ -35,7 +35,8 @@ void InjectionLink::handle(std::uint8_t frame_id, std::span<const std::uint8_t> 
     case id::kSonar: {
       std::size_t disc = r.u8();
       while (r.remaining() >= 2 && disc < kDiscs) {
-        if (pinging_ && disc == fired_) echoed_ = true;  // the answer to the disc in flight
+        const std::size_t a = disc / 8;
+        if (pinging_[a] && disc == fired_[a]) echoed_[a] = true;  // the answer to that array's disc in flight
         ranges_[disc++] = r.u16();
       }
       break;
@@ -79,9 +80,12 @@ void InjectionLink::do_command(hal::WheelSpeeds speeds) {
 }
 
 void InjectionLink::do_fire(std::uint8_t disc) {
-  fired_ = disc;
-  pinging_ = disc < kDiscs;
-  echoed_ = false;
+  if (disc >= kDiscs) return;
+  const std::size_t a = disc / 8;
+  older_ = static_cast<std::uint8_t>(pinging_[1 - a] ? 1 - a : a);
+  fired_[a] = disc;
+  pinging_[a] = true;
+  echoed_[a] = false;
   std::array<std::uint8_t, 8> out;
   protocol::PacketWriter w(out, id::kPing);
   w.u8(disc);
@@ -92,10 +96,14 @@ void InjectionLink::do_fire(std::uint8_t disc) {
 bool InjectionLink::do_collect(hal::SonarEcho& out) {
   // The echo is the first SONAR frame with this disc after the ping (a simulator answers the PING), as a real
   // transducer's echo comes some milliseconds after the burst; without one the reading is lost at the next fire.
-  if (!pinging_ || !echoed_) return false;
-  pinging_ = false;
-  out = {fired_, ranges_[fired_]};
-  return true;
+  for (const std::size_t a : {std::size_t{older_}, std::size_t{1u - older_}}) {
+    if (!pinging_[a] || !echoed_[a]) continue;
+    pinging_[a] = false;
+    older_ = static_cast<std::uint8_t>(1 - a);
+    out = {fired_[a], ranges_[fired_[a]]};
+    return true;
+  }
+  return false;
 }
 
 }  // namespace wmaze::firmware::inject

@@ -93,9 +93,13 @@ class InjectionLink final : public hal::Drive, public hal::Encoders, public hal:
   hal::EncoderCounts counts_{};
   std::array<std::uint16_t, kDiscs> ranges_{};
   std::array<std::uint8_t, kIrChannels> ir_{};
-  std::uint8_t fired_ = 0;
-  bool pinging_ = false;
-  bool echoed_ = false;
+  // One ping in flight per array (front: discs 0-7, rear: 8-15), as the scheduler fires them half a cycle
+  // apart and the simulator's answer may come later than that under QEMU.
+  static constexpr std::size_t kArrays = 2;
+  std::array<std::uint8_t, kArrays> fired_{};
+  std::array<bool, kArrays> pinging_{};
+  std::array<bool, kArrays> echoed_{};
+  std::uint8_t older_ = 0;  // the array whose ping went out first (its echo is collected first)
   bool enabled_ = false;
   hal::WheelSpeeds wheels_{};
   bool wheels_dirty_ = true;

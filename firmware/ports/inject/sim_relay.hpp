@@ -34,6 +34,7 @@ class SimRelay final : public arcos::SimHook, public FrameListener {
   // arcos::SimHook
   void do_command(const link::Command& command, link::Link& link) override;
   void do_after_sip(link::Link& link) override;
+  void do_session_reset() override { simstat_mode_ = 0; }
   // FrameListener
   void do_frame(std::uint8_t frame_id, std::span<const std::uint8_t> payload) override;
   [[gnu::noinline]] void forward(const link::Command& command) const;

@@ -25,7 +25,8 @@ const Recorded* last_sip(const ArcosRig& rig) {
   if (b == nullptr) return a;
   return a->at_ms >= b->at_ms ? a : b;
 }
-std::uint32_t sip_count(const ArcosRig& rig) { return rig.client.rec.count(kSip) + rig.client.rec.count(kSipMoving); }
+std::uint32_t sip_count_of(const Client& c) { return c.rec.count(kSip) + c.rec.count(kSipMoving); }
+std::uint32_t sip_count(const ArcosRig& rig) { return sip_count_of(rig.client); }
 
 bool is_text(std::span<const std::uint8_t> d, std::size_t at, const char* s) {
   const std::size_t n = std::strlen(s);
@@ -413,16 +414,44 @@ void sonar_fires_in_polling_order_and_reports_only_new_readings(Checker& t) {
   FW_EXPECT_EQ(t, le16(off->data(), kFlags) & 0x1E, 0);
 }
 
-void default_sonar_sweeps_all_sixteen(Checker& t) {
+// As on a P3-DX, each array fires one disc per 40 ms cycle, the rear one half a cycle after the front: the whole
+// ring (both arrays of eight) in 320 ms, the front discs in ring order at 0, 40, 80 ... ms.
+void default_sonar_sweeps_all_sixteen_in_eight_cycles(Checker& t) {
   ArcosRig rig;
+  rig.tick_ms = 1;
   FW_REQUIRE(t, rig.connect_like_aria());
   rig.client.rec.clear();
-  rig.run(40 * 16 - 10);
-  FW_EXPECT_EQ(t, rig.sonar.fired_count(), 16u);
-  FW_EXPECT(t, sip_count(rig) >= 6u);
+  // OPEN fired the first front disc already (the connection ran 10 ms past it): record 17, check from a front one.
+  std::uint32_t seen = rig.sonar.fired_count();
+  std::uint8_t all[17] = {};
+  std::uint32_t all_ms[17] = {};
+  for (int n = 0; n < 17 && rig.now_ms < 2000;) {
+    rig.step();
+    if (rig.sonar.fired_count() != seen) {
+      seen = rig.sonar.fired_count();
+      all_ms[n] = rig.now_ms;
+      all[n++] = rig.sonar.last_fired();
+    }
+  }
+  const int k = all[0] >= 8 ? 1 : 0;
+  const std::uint8_t* fired = all + k;
+  const std::uint32_t* at_ms = all_ms + k;
+  FW_EXPECT(t, at_ms[15] - at_ms[0] < 320u);
+  std::uint32_t each = 0;
+  for (int i = 0; i < 16; ++i) each |= 1u << fired[i];
+  FW_EXPECT_EQ(t, each, 0xFFFFu);  // every disc once
+  for (int i = 0; i < 16; i += 2) {
+    FW_EXPECT_EQ(t, fired[i] + 8, fired[i + 1]);                          // a front disc, then its rear twin
+    if (i > 0) FW_EXPECT_EQ(t, fired[i], (fired[i - 2] + 1) % 8);       // in ring order
+    FW_EXPECT_EQ(t, at_ms[i + 1] - at_ms[i], 20u);                       // half a cycle apart
+    if (i > 0) FW_EXPECT_EQ(t, at_ms[i] - at_ms[i - 2], 40u);            // one per array per cycle
+  }
+  rig.tick_ms = 10;
+  rig.run(500);
   const Recorded* sip = last_sip(rig);
   FW_REQUIRE(t, sip != nullptr);
-  FW_EXPECT(t, sip->data()[kSonarCount] <= 3);  // 100 ms / 40 ms: at most three new readings per SIP
+  FW_EXPECT(t, sip->data()[kSonarCount] >= 4);  // 100 ms: five pings, two per 40 ms cycle
+  FW_EXPECT(t, sip->data()[kSonarCount] <= 6);
 }
 
 void watchdog_stops_and_resumes_on_the_next_command(Checker& t) {
@@ -554,6 +583,7 @@ class RecordingHook final : public arcos::SimHook {
  public:
   int commands = 0;
   int after_sips = 0;
+  int session_resets = 0;
   std::uint8_t last_id = 0;
 
  private:
@@ -565,17 +595,32 @@ class RecordingHook final : public arcos::SimHook {
     l.send({out.data(), w.finish()});
   }
   void do_after_sip(link::Link&) override { ++after_sips; }
+  void do_session_reset() override { ++session_resets; }
 };
 
-void sim_commands_reach_the_board_hook(Checker& t) {
+// A server with a board hook, on plain devices and no plant; tick(ms) runs it in 10 ms steps.
+template <typename Hook>
+struct HookedRig {
   TestUart uart;
   host::PlainDrive drive;
   host::PlainEncoders encoders;
   host::PlainSonar sonar{16};
-  RecordingHook hook;
-  arcos::Server server({uart, drive, encoders, sonar}, arcos::kP3dxIdentity, &hook);
-  Client client(uart);
+  Hook hook;
+  arcos::Server server{{uart, drive, encoders, sonar}, arcos::kP3dxIdentity, &hook};
+  Client client{uart};
   std::uint32_t now = 0;
+
+  void tick(int ms) {
+    for (int i = 0; i < ms; i += 10) {
+      server.tick(now += 10);
+      client.drain(now);
+    }
+  }
+};
+
+void sim_commands_reach_the_board_hook(Checker& t) {
+  HookedRig<RecordingHook> rig;
+  auto& [uart, drive, encoders, sonar, hook, server, client, now] = rig;
   for (std::uint8_t id = 0; id < 3; ++id) client.send(id);
   client.send_int(1, 1);
   client.send_int(237, 2);  // SIM_STAT
@@ -590,14 +635,8 @@ void sim_commands_reach_the_board_hook(Checker& t) {
 }
 
 void sim_reset_through_a_hook_zeroes_the_odometry(Checker& t) {
-  TestUart uart;
-  host::PlainDrive drive;
-  host::PlainEncoders encoders;
-  host::PlainSonar sonar{16};
-  RecordingHook hook;
-  arcos::Server server({uart, drive, encoders, sonar}, arcos::kP3dxIdentity, &hook);
-  Client client(uart);
-  std::uint32_t now = 0;
+  HookedRig<RecordingHook> rig;
+  auto& [uart, drive, encoders, sonar, hook, server, client, now] = rig;
   for (std::uint8_t id = 0; id < 3; ++id) client.send(id);
   client.send_int(1, 1);
   // Both wheels 100 mm apart and turned: the odometry leaves 0, 0, 0.
@@ -630,6 +669,105 @@ void sim_reset_through_a_hook_zeroes_the_odometry(Checker& t) {
   FW_EXPECT(t, server.odometry().distance_mm() > 50.0f);
 }
 
+
+// A board hook that streams as the simulator's does: SIM_STAT 2 starts one 0x62 packet after every SIP.
+class StreamingHook final : public arcos::SimHook {
+ public:
+  bool streaming = false;
+
+ private:
+  void do_command(const link::Command& c, link::Link&) override {
+    if (c.id == cmd::kSimStat) streaming = c.int_arg(1) >= 2;
+  }
+  void do_after_sip(link::Link& l) override {
+    if (!streaming) return;
+    std::array<std::uint8_t, 8> out;
+    protocol::PacketWriter w(out, 0x62);
+    l.send({out.data(), w.finish()});
+  }
+  void do_session_reset() override { streaming = false; }
+};
+
+// Everything one client asked for ends with its session: a new OPEN starts as the first one did.
+void a_new_session_starts_with_every_stream_and_setting_reset(Checker& t) {
+  HookedRig<StreamingHook> rig;
+  auto& [uart, drive, encoders, sonar, hook, server, client, now] = rig;
+  const auto run = [&rig](int ms) { rig.tick(ms); };
+  auto open = [&] {
+    for (std::uint8_t id = 0; id < 3; ++id) client.send(id);
+    client.send_int(1, 1);
+    run(20);
+  };
+  open();
+  FW_REQUIRE(t, server.link().is_open());
+  client.send_int(cmd::kSimStat, 2);
+  client.send_int(cmd::kEncoder, 2);
+  client.send_int(cmd::kIoRequest, 2);
+  client.send_int(cmd::kSonar, 0);
+  client.send_int(cmd::kSetV, 200);
+  client.send_int(cmd::kEnable, 1);
+  client.send_int(cmd::kRVel, 20);
+  run(300);
+  FW_REQUIRE(t, client.rec.count(0x62) >= 2);
+  FW_REQUIRE(t, client.rec.count(protocol::packet::kEncoder) >= 2);
+  FW_REQUIRE(t, client.rec.count(protocol::packet::kIo) >= 2);
+  FW_REQUIRE(t, server.motors_enabled());
+  client.send(2);  // CLOSE
+  run(200);
+  open();
+  client.rec.clear();
+  run(1000);
+  FW_EXPECT(t, sip_count_of(client) >= 9u);
+  FW_EXPECT_EQ(t, client.rec.count(0x62), 0);  // SIMSTAT: off
+  FW_EXPECT_EQ(t, client.rec.count(protocol::packet::kEncoder), 0);
+  FW_EXPECT_EQ(t, client.rec.count(protocol::packet::kIo), 0);
+  FW_EXPECT_EQ(t, client.rec.total(), sip_count_of(client));  // nothing but SIPs
+  FW_EXPECT(t, !server.motors_enabled());
+  FW_EXPECT_EQ(t, drive.commanded().left_mm_s, 0);
+  FW_EXPECT_EQ(t, drive.commanded().right_mm_s, 0);
+  FW_EXPECT_EQ(t, server.params().trans_vel_max_mm_s, arcos::Params{}.trans_vel_max_mm_s);
+  FW_EXPECT_EQ(t, server.sonar().enabled_arrays(), 0x03);  // both arrays on again
+  // Enabling the motors again does not bring back the old session's rotation.
+  client.send_int(cmd::kEnable, 1);
+  run(500);
+  FW_EXPECT_EQ(t, drive.commanded().left_mm_s, 0);
+  FW_EXPECT_EQ(t, drive.commanded().right_mm_s, 0);
+}
+
+// One corrupted count byte (the decoder then waits for up to 204 bytes) costs at most the inter-byte timeout:
+// the command behind it is decoded again when the link has been silent that long (docs/protocol.md §2).
+void a_corrupted_count_byte_delays_the_next_command_by_at_most_the_inter_byte_timeout(Checker& t) {
+  ArcosRig rig;
+  rig.pulse = false;
+  rig.tick_ms = 1;
+  FW_REQUIRE(t, rig.open_and_enable());
+  const std::uint16_t timeout = rig.server.link().inter_byte_timeout_ms();
+  FW_REQUIRE(t, timeout == link::kDefaultInterByteTimeoutMs);
+  // VEL 100 with its count byte hit: 0x06 became 0xC6 (198 bytes to wait for).
+  const std::uint8_t corrupt[] = {0xFA, 0xFB, 0xC6, cmd::kVel, 0x3B, 100, 0};
+  rig.client.raw(corrupt);
+  rig.run(30);
+  rig.client.send_int(cmd::kVel, 300);  // 30 ms later: swallowed by the candidate at first
+  const std::uint32_t sent_ms = rig.now_ms;
+  std::uint32_t applied_ms = 0;
+  for (int i = 0; i < 3000 && applied_ms == 0; ++i) {
+    rig.step();
+    if (rig.drive.commanded().left_mm_s > 0) applied_ms = rig.now_ms;
+  }
+  FW_REQUIRE(t, applied_ms != 0);
+  // Released when the link has been silent for the timeout; the wheels then need a few ms (at 300 mm/s^2) to
+  // reach the 1 mm/s the drive's integer command shows.
+  FW_EXPECT(t, applied_ms - sent_ms <= timeout + 8u);
+  FW_EXPECT(t, applied_ms - sent_ms >= timeout);  // it was held: the timeout, not chance, released it
+  FW_EXPECT_EQ(t, rig.server.link().decoder_counters().spans(protocol::RejectCause::kTimedOut), 1u);
+  // A command after a silence longer than the timeout is acted on at once.
+  rig.client.raw(corrupt);
+  rig.run(timeout + 20);
+  rig.client.send_int(cmd::kEnable, 0);
+  rig.run(2);
+  FW_EXPECT(t, !rig.server.motors_enabled());
+  FW_EXPECT_EQ(t, rig.server.link().decoder_counters().spans(protocol::RejectCause::kTimedOut), 2u);
+}
 }  // namespace
 
 const Case kArcosCases[] = {
@@ -649,7 +787,7 @@ const Case kArcosCases[] = {
     {"motion_needs_enabled_motors", motion_needs_enabled_motors},
     {"odometry_matches_the_closed_form_arc", odometry_matches_the_closed_form_arc},
     {"sonar_fires_in_polling_order_and_reports_only_new_readings", sonar_fires_in_polling_order_and_reports_only_new_readings},
-    {"default_sonar_sweeps_all_sixteen", default_sonar_sweeps_all_sixteen},
+    {"default_sonar_sweeps_all_sixteen_in_eight_cycles", default_sonar_sweeps_all_sixteen_in_eight_cycles},
     {"watchdog_stops_and_resumes_on_the_next_command", watchdog_stops_and_resumes_on_the_next_command},
     {"config_packet_reports_the_working_values", config_packet_reports_the_working_values},
     {"encoder_and_io_streams", encoder_and_io_streams},
@@ -657,6 +795,9 @@ const Case kArcosCases[] = {
     {"unknown_and_unsupported_commands_are_silently_acknowledged", unknown_and_unsupported_commands_are_silently_acknowledged},
     {"sim_commands_reach_the_board_hook", sim_commands_reach_the_board_hook},
     {"sim_reset_through_a_hook_zeroes_the_odometry", sim_reset_through_a_hook_zeroes_the_odometry},
+    {"a_new_session_starts_with_every_stream_and_setting_reset", a_new_session_starts_with_every_stream_and_setting_reset},
+    {"a_corrupted_count_byte_delays_the_next_command_by_at_most_the_inter_byte_timeout",
+     a_corrupted_count_byte_delays_the_next_command_by_at_most_the_inter_byte_timeout},
 };
 const std::size_t kArcosCaseCount = sizeof(kArcosCases) / sizeof(kArcosCases[0]);
 

@@ -6,6 +6,7 @@ if(TARGET wmaze_experiment AND TARGET wmaze_world AND TARGET wmaze_learn)
     run_options.cpp
     report.cpp
     cmd_train.cpp
+    catalogue.cpp
     cmd_reproduce.cpp
     cmd_sweep.cpp
     nonstationary.cpp

@@ -7,6 +7,7 @@
 #include <map>
 #include <memory>
 
+#include "catalogue.hpp"
 #include "cli/number_options.hpp"
 #include "commands.hpp"
 #include "lab_reproduce.hpp"
@@ -27,6 +28,8 @@ struct ReproduceArgs {
   RunOptions base;
   std::string out;
   bool sil = false;  // lab-*: also over the SIL links
+  bool list = false;  // --list: print the catalogue
+  bool json = false;
 };
 
 struct Cell {
@@ -227,20 +230,43 @@ Cell fixed_order_cell(const ReproduceArgs& a, const std::string& slug, const std
   return c;
 }
 
+// `reproduce --list`: the catalogue as a table (or, with --json, as an array).
+int list_catalogue(bool json) {
+  if (json) {
+    nlohmann::json j = nlohmann::json::array();
+    for (const CatalogueEntry& e : catalogue()) {
+      j.push_back({{"id", e.id}, {"group", e.group}, {"thesis", e.thesis}, {"title", e.title}, {"work", e.work},
+                   {"runs", experiments_of(e.id)}});
+    }
+    std::printf("%s\n", j.dump(2).c_str());
+    return 0;
+  }
+  std::printf("%-26s %-14s %-18s %s\n", "id", "group", "thesis", "what (work at the default trials)");
+  for (const CatalogueEntry& e : catalogue()) {
+    if (e.group == "group") {
+      std::string members;
+      for (const std::string& id : experiments_of(e.id)) members += " " + id;
+      std::printf("%-26s %-14s %-18s %s:%s\n", e.id.c_str(), "(group)", e.thesis.c_str(), e.title.c_str(), members.c_str());
+    } else {
+      std::printf("%-26s %-14s %-18s %s (%s)\n", e.id.c_str(), e.group.c_str(), e.thesis.c_str(), e.title.c_str(),
+                  e.work.c_str());
+    }
+  }
+  return 0;
+}
+
 int reproduce(const ReproduceArgs& a) {
+  if (a.list) return list_catalogue(a.json);
+  if (a.id.empty()) throw UsageError("reproduce: name an experiment or a group (--list shows them)");
+  std::vector<std::string> ids = experiments_of(a.id);
+  if (ids.empty()) throw UsageError("reproduce: " + unknown_experiment(a.id));
+  if (a.id == "lab") {
+    int code = 0;
+    for (const std::string& id : ids) code = std::max(code, reproduce_lab(id, a.trials, a.base, a.out.empty() ? a.out : a.out + "/" + id, a.sil));
+    return code;
+  }
   if (is_lab_experiment(a.id)) return reproduce_lab(a.id, a.trials, a.base, a.out, a.sil);
   if (a.sil) throw UsageError("--sil: only for lab-single-corner and lab-four-corner");
-  static const std::vector<std::string> kAll = {"sweep-som8", "sweep-som20", "start-noise", "constant-reward",
-                                                "place-cells"};
-  std::vector<std::string> ids;
-  if (a.id == "all") {
-    ids = kAll;
-    ids.insert(ids.end(), nonstationary_ids().begin(), nonstationary_ids().end());
-  } else if (a.id == "nonstationary") {
-    ids = nonstationary_ids();
-  } else {
-    ids = {a.id};
-  }
   const LoadedScenario scenario = load_named_scenario(a.base.scenario);
   const world::Scenario& s = scenario.scenario;
   const std::filesystem::path folder = run_folder(a.out, "reproduce-" + a.id);
@@ -294,8 +320,7 @@ int reproduce(const ReproduceArgs& a) {
     } else if (is_nonstationary_id(id)) {
       all.push_back(reproduce_nonstationary(id, a.trials, a.base, scenario, folder));
     } else {
-      throw UsageError("reproduce: unknown experiment \"" + id + "\" (known: sweep-som8 sweep-som20 start-noise "
-                       "constant-reward place-cells all)");
+      throw UsageError("reproduce: " + unknown_experiment(id));
     }
     std::printf("  wall time %.1f s\n\n",
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - c0).count());
@@ -313,29 +338,16 @@ int reproduce(const ReproduceArgs& a) {
 
 void add_reproduce_command(CLI::App& app, std::function<int()>& run_fn) {
   auto args = std::make_shared<ReproduceArgs>();
-  CLI::App* cmd = app.add_subcommand("reproduce", "Run a stationary experiment of the thesis and print ours beside its table");
-  std::vector<std::string> known = {"sweep-som8", "sweep-som20", "start-noise", "constant-reward", "place-cells", "all",
-                                    "nonstationary", "lab-single-corner", "lab-four-corner"};
-  known.insert(known.end(), nonstationary_ids().begin(), nonstationary_ids().end());
-  cmd->add_option("id", args->id,
-                  "sweep-som8, sweep-som20, start-noise, constant-reward, place-cells; the non-stationary ids "
-                  "(moved-goal-50/100/400, moved-goal-long, two-moves, move-and-back, adaptive-rates, "
-                  "forgetting-two-moves, forgetting-move-and-back, mlp, nonstationary-compare, or nonstationary for "
-                  "all of them); lab-single-corner, lab-four-corner (rendered cameras through the vision pipeline); or all")
-      ->required()
-      ->check(CLI::IsMember(known));
+  CLI::App* cmd = app.add_subcommand(
+      "reproduce", "Run an experiment of the thesis (or a group of them) and print ours beside its table or figures");
+  std::string ids_help = "An experiment or a group (--list describes each):";
+  for (const std::string& n : catalogue_names()) ids_help += " " + n;
+  cmd->add_option("id", args->id, ids_help)->check(CLI::IsMember(catalogue_names()));
+  cmd->add_flag("--list", args->list, "List the experiments and groups: thesis reference, what each runs");
+  cmd->add_flag("--json", args->json, "With --list: as JSON");
   cmd->add_option("--trials", args->trials, "Trials per cell (default: as the thesis, 25; place-cells 8)")
       ->check(cli::range(1, 100000));
-  cmd->add_option("--scenario", args->base.scenario, "Scenario name or file")->capture_default_str();
-  cmd->add_option("--seed", args->base.seed, "Experiment seed")->capture_default_str();
-  cmd->add_option("--threads", args->base.threads, "Threads (0: all cores)")->check(cli::range(0, 1024));
-  cmd->add_option("--coding", args->base.coding, "AFV layout")
-      ->check(CLI::IsMember({"state_conjunctive", "state_conjunctive_320", "chunk_conjunctive"}))
-      ->capture_default_str();
-  cmd->add_option("--mu", args->base.mu, "Initial mean weight")->check(cli::range(bounds::kMu))->capture_default_str();
-  cmd->add_option("--som-epochs", args->base.som_epochs, "SOM training epochs")->check(cli::range(1, 10000));
-  cmd->add_option("--cache-dir", args->base.cache_dir, "SOM cache folder (default: build/cache)");
-  cmd->add_flag("--no-cache", args->base.no_cache, "Always train the SOMs");
+  add_run_options(*cmd, args->base, {"scenario", "seed", "threads", "coding", "mu", "som-epochs", "cache-dir", "no-cache"});
   cmd->add_option("--out", args->out, "Run folder (default: runs/reproduce-ID-<UTC time>)");
   cmd->add_flag("--sil", args->sil,
                 "lab-*: also run the rendered-camera trials over the SIL links (wmaze-sim's ptys and camera socket)");

@@ -5,7 +5,10 @@
 #include <cmath>
 #include <ctime>
 #include <fstream>
+#include <algorithm>
 #include <map>
+#include <type_traits>
+#include <variant>
 #include <numbers>
 #include <sstream>
 
@@ -19,113 +22,131 @@ namespace wmaze::app {
 
 using namespace bounds;
 
-void add_run_options(CLI::App& cmd, RunOptions& o) {
-  cmd.add_option("--scenario", o.scenario, "Scenario name (scenarios/NAME.toml) or path to a .toml file")
-      ->capture_default_str();
-  cmd.add_option("--seed", o.seed, "Experiment seed (every random stream is split from it)")->capture_default_str();
-  cmd.add_option("--som-size", o.som_size, "SOM width = height (nodes = size^2)")
-      ->check(cli::range(kSomSize))
-      ->capture_default_str();
-  cmd.add_option("--som-epochs", o.som_epochs, "SOM training epochs")->check(cli::range(kSomEpochs))->capture_default_str();
-  cmd.add_flag("--som-batch", o.som_batch, "Batch SOM training instead of online");
-  cmd.add_option("--learner", o.learner, "wmtk (the thesis' WMtk critic) or naive_q (textbook Q(lambda))")
-      ->check(CLI::IsMember({"wmtk", "naive_q"}))
-      ->capture_default_str();
-  cmd.add_option("--epsilon", o.epsilon, "Exploration probability")->check(cli::range(kProbability))->capture_default_str();
-  cmd.add_option("--alpha", o.alpha, "Learning rate")->check(cli::range(kAlpha))->capture_default_str();
-  cmd.add_option("--lambda", o.lambda, "Temporal credit assignment (trace decay)")
-      ->check(cli::range(kProbability))
-      ->capture_default_str();
-  cmd.add_option("--gamma", o.gamma, "Discount")->check(cli::range(kProbability))->capture_default_str();
-  cmd.add_option("--mu", o.mu, "Initial mean weight")->check(cli::range(kMu))->capture_default_str();
-  cmd.add_option("--coding", o.coding, "AFV layout: state_conjunctive (390), state_conjunctive_320, chunk_conjunctive")
-      ->check(CLI::IsMember({"state_conjunctive", "state_conjunctive_320", "chunk_conjunctive"}))
-      ->capture_default_str();
-  cmd.add_option("--reward", o.reward, "Goal reward: original (1 + (m-n)/10) or constant")
-      ->check(CLI::IsMember({"original", "constant"}))
-      ->capture_default_str();
-  cmd.add_option("--goal-reward", o.goal_reward, "Goal reward of the constant variant")->check(cli::range(kGoalReward))->capture_default_str();
-  cmd.add_option("--trials", o.trials, "Trials (fresh weights each)")->check(cli::range(kTrials))->capture_default_str();
-  cmd.add_option("--training", o.training, "Training episodes per trial")->check(cli::range(kTraining))->capture_default_str();
-  cmd.add_option("--evaluation", o.evaluation, "Evaluation episodes per trial (learning and exploration off)")
-      ->check(cli::range(kEvaluation))
-      ->capture_default_str();
-  cmd.add_flag("!--no-untrained", o.untrained, "Skip the evaluation with each trial's initial weights");
-  cmd.add_option("--starts", o.starts,
-                 "balanced (random, each start equally often per 100), fixed (the scenario's order), random (two "
-                 "fixed sets of uniform random starts: training, evaluation)")
-      ->check(CLI::IsMember({"balanced", "fixed", "random"}))
-      ->capture_default_str();
-  cmd.add_option("--random-starts", o.random_starts, "Size of each uniform random start set (--starts random)")
-      ->check(cli::range(kRandomStarts))
-      ->capture_default_str();
-  cmd.add_option("--start-noise-m", o.start_noise_m, "Uniform noise on start x and y, +- metres")
-      ->check(cli::range(kStartNoiseM))
-      ->capture_default_str();
-  cmd.add_option("--start-noise-deg", o.start_noise_deg, "Uniform noise on start headings, +- degrees")
-      ->check(cli::range(kStartNoiseDeg))
-      ->capture_default_str();
-  cmd.add_flag("--place-cells", o.place_cells, "State = SOM node x nearest place cell");
-  cmd.add_option("--cells-x", o.cells_x, "Place cells across x")->check(cli::range(kCells))->capture_default_str();
-  cmd.add_option("--cells-y", o.cells_y, "Place cells across y")->check(cli::range(kCells))->capture_default_str();
-  cmd.add_option("--threads", o.threads, "Threads for trials (0: all cores; results do not depend on it)")
-      ->check(cli::range(kThreads))
-      ->capture_default_str();
-  cmd.add_option("--cache-dir", o.cache_dir, "Where trained SOMs are cached (default: build/cache)");
-  cmd.add_flag("--no-cache", o.no_cache, "Always train the SOM, write no cache");
-}
-
 namespace {
 
-std::string one_of(const std::string& name, const std::string& v, std::initializer_list<const char*> allowed) {
-  for (const char* a : allowed) {
-    if (v == a) return v;
-  }
-  std::string msg = name + ": must be one of";
-  for (const char* a : allowed) msg += std::string(" ") + a;
-  throw std::invalid_argument(msg + ", got \"" + v + "\"");
-}
+// Every parameter of a run, declared once: the CLI11 options, `sweep --grid` (set_parameter) and the names in
+// its errors all read this table. A new parameter is one entry here plus the code that uses it.
+struct Parameter {
+  enum class Kind : std::uint8_t {
+    kReal,     // a double within `bounds`
+    kWhole,    // an int within `bounds`
+    kNatural,  // a std::uint64_t >= 0 (the seed)
+    kChoice,   // a std::string out of `choices`
+    kText,     // a std::string (a name or a path)
+    kFlag,     // a bool: --NAME sets it (in the grid: on | off)
+    kNoFlag,   // a bool: --no-NAME clears it
+  };
+  const char* name;  // the option without its dashes (for kNoFlag, the name after "no-")
+  Kind kind;
+  std::variant<double RunOptions::*, int RunOptions::*, std::uint64_t RunOptions::*, std::string RunOptions::*,
+               bool RunOptions::*>
+      member;
+  const char* help;
+  cli::Bounds bounds{};
+  std::vector<std::string> choices{};
+  bool grid = true;          // sweep --grid may set it
+  bool show_default = true;  // --help shows the default
+  bool recorded = true;      // in parameters.json ("run_options"): it can change the results
+};
 
-using Setter = std::function<void(RunOptions&, const std::string&, const std::string&)>;
-const std::map<std::string, Setter>& setters() {
-  const auto real = [](double RunOptions::*member, cli::Bounds b) -> Setter {
-    return [member, b](RunOptions& o, const std::string& n, const std::string& v) { o.*member = cli::real_in(n, v, b); };
-  };
-  const auto whole = [](int RunOptions::*member, cli::Bounds b) -> Setter {
-    return [member, b](RunOptions& o, const std::string& n, const std::string& v) {
-      o.*member = static_cast<int>(cli::whole_in(n, v, b));
-    };
-  };
-  static const std::map<std::string, Setter> table = {
-      {"scenario", [](RunOptions& o, const std::string&, const std::string& v) { o.scenario = v; }},
-      {"seed", [](RunOptions& o, const std::string& n, const std::string& v) { o.seed = cli::natural(n, v); }},
-      {"som-size", whole(&RunOptions::som_size, kSomSize)},
-      {"som-epochs", whole(&RunOptions::som_epochs, kSomEpochs)},
-      {"learner", [](RunOptions& o, const std::string& n, const std::string& v) { o.learner = one_of(n, v, {"wmtk", "naive_q"}); }},
-      {"epsilon", real(&RunOptions::epsilon, kProbability)},
-      {"alpha", real(&RunOptions::alpha, kAlpha)},
-      {"lambda", real(&RunOptions::lambda, kProbability)},
-      {"gamma", real(&RunOptions::gamma, kProbability)},
-      {"cells-x", whole(&RunOptions::cells_x, kCells)},
-      {"cells-y", whole(&RunOptions::cells_y, kCells)},
-      {"random-starts", whole(&RunOptions::random_starts, kRandomStarts)},
-      {"mu", real(&RunOptions::mu, kMu)},
-      {"coding", [](RunOptions& o, const std::string& n, const std::string& v) {
-         o.coding = one_of(n, v, {"state_conjunctive", "state_conjunctive_320", "chunk_conjunctive"});
-       }},
-      {"reward", [](RunOptions& o, const std::string& n, const std::string& v) { o.reward = one_of(n, v, {"original", "constant"}); }},
-      {"goal-reward", real(&RunOptions::goal_reward, kGoalReward)},
-      {"training", whole(&RunOptions::training, kTraining)},
-      {"evaluation", whole(&RunOptions::evaluation, kEvaluation)},
-      {"starts", [](RunOptions& o, const std::string& n, const std::string& v) { o.starts = one_of(n, v, {"balanced", "fixed", "random"}); }},
-      {"start-noise-m", real(&RunOptions::start_noise_m, kStartNoiseM)},
-      {"start-noise-deg", real(&RunOptions::start_noise_deg, kStartNoiseDeg)},
-      {"place-cells", [](RunOptions& o, const std::string& n, const std::string& v) {
-         o.place_cells = one_of(n, v, {"on", "off"}) == "on";
-       }},
+using K = Parameter::Kind;
+
+const std::vector<Parameter>& parameters() {
+  static const std::vector<Parameter> table = {
+      {"scenario", K::kText, &RunOptions::scenario, "Scenario name (scenarios/NAME.toml) or path to a .toml file"},
+      {"seed", K::kNatural, &RunOptions::seed, "Experiment seed (every random stream is split from it)"},
+      {"som-size", K::kWhole, &RunOptions::som_size, "SOM width = height (nodes = size^2)", kSomSize},
+      {"som-epochs", K::kWhole, &RunOptions::som_epochs, "SOM training epochs", kSomEpochs},
+      {"som-batch", K::kFlag, &RunOptions::som_batch, "Batch SOM training instead of online", {}, {}, false},
+      {"learner", K::kChoice, &RunOptions::learner, "wmtk (the thesis' WMtk critic) or naive_q (textbook Q(lambda))", {},
+       {"wmtk", "naive_q"}},
+      {"epsilon", K::kReal, &RunOptions::epsilon, "Exploration probability", kProbability},
+      {"alpha", K::kReal, &RunOptions::alpha, "Learning rate", kAlpha},
+      {"lambda", K::kReal, &RunOptions::lambda, "Temporal credit assignment (trace decay)", kProbability},
+      {"gamma", K::kReal, &RunOptions::gamma, "Discount", kProbability},
+      {"mu", K::kReal, &RunOptions::mu, "Initial mean weight", kMu},
+      {"coding", K::kChoice, &RunOptions::coding, "AFV layout: state_conjunctive (390), state_conjunctive_320, chunk_conjunctive",
+       {}, {"state_conjunctive", "state_conjunctive_320", "chunk_conjunctive"}},
+      {"reward", K::kChoice, &RunOptions::reward, "Goal reward: original (1 + (m-n)/10) or constant", {},
+       {"original", "constant"}},
+      {"goal-reward", K::kReal, &RunOptions::goal_reward, "Goal reward of the constant variant", kGoalReward},
+      {"trials", K::kWhole, &RunOptions::trials, "Trials (fresh weights each)", kTrials, {}, false},
+      {"training", K::kWhole, &RunOptions::training, "Training episodes per trial", kTraining},
+      {"evaluation", K::kWhole, &RunOptions::evaluation, "Evaluation episodes per trial (learning and exploration off)",
+       kEvaluation},
+      {"untrained", K::kNoFlag, &RunOptions::untrained, "Skip the evaluation with each trial's initial weights", {}, {},
+       false},
+      {"starts", K::kChoice, &RunOptions::starts,
+       "balanced (random, each start equally often per 100), fixed (the scenario's order), random (two fixed sets of "
+       "uniform random starts: training, evaluation)",
+       {}, {"balanced", "fixed", "random"}},
+      {"random-starts", K::kWhole, &RunOptions::random_starts, "Size of each uniform random start set (--starts random)",
+       kRandomStarts},
+      {"start-noise-m", K::kReal, &RunOptions::start_noise_m, "Uniform noise on start x and y, +- metres", kStartNoiseM},
+      {"start-noise-deg", K::kReal, &RunOptions::start_noise_deg, "Uniform noise on start headings, +- degrees",
+       kStartNoiseDeg},
+      {"place-cells", K::kFlag, &RunOptions::place_cells, "State = SOM node x nearest place cell"},
+      {"cells-x", K::kWhole, &RunOptions::cells_x, "Place cells across x", kCells},
+      {"cells-y", K::kWhole, &RunOptions::cells_y, "Place cells across y", kCells},
+      {"threads", K::kWhole, &RunOptions::threads, "Threads for trials (0: all cores; results do not depend on it)",
+       kThreads, {}, false, true, false},
+      {"cache-dir", K::kText, &RunOptions::cache_dir, "Where trained SOMs are cached (default: build/cache)", {}, {},
+       false, false, false},
+      {"no-cache", K::kFlag, &RunOptions::no_cache, "Always train the SOM, write no cache", {}, {}, false, true, false},
   };
   return table;
 }
+
+const Parameter* find_parameter(const std::string& name) {
+  for (const Parameter& p : parameters()) {
+    if (name == p.name) return &p;
+  }
+  return nullptr;
+}
+
+// The CLI11 option of one parameter, with its range or choices and (unless a flag) its default shown.
+void add_option(CLI::App& cmd, RunOptions& o, const Parameter& p) {
+  const std::string flag = std::string("--") + p.name;
+  std::visit(
+      [&](auto member) {
+        auto& field = o.*member;
+        using Field = std::remove_reference_t<decltype(field)>;
+        if constexpr (std::is_same_v<Field, bool>) {
+          cmd.add_flag(p.kind == K::kNoFlag ? "!--no-" + std::string(p.name) : flag, field, p.help);
+        } else {
+          CLI::Option* opt = cmd.add_option(flag, field, p.help);
+          if (p.kind == K::kReal || p.kind == K::kWhole) opt->check(cli::range(p.bounds));
+          if (p.kind == K::kChoice) opt->check(CLI::IsMember(p.choices));
+          if (p.show_default) opt->capture_default_str();
+        }
+      },
+      p.member);
+}
+
+std::string one_of(const std::string& name, const std::string& v, const std::vector<std::string>& allowed) {
+  for (const std::string& a : allowed) {
+    if (v == a) return v;
+  }
+  std::string msg = name + ": must be one of";
+  for (const std::string& a : allowed) msg += " " + a;
+  throw std::invalid_argument(msg + ", got \"" + v + "\"");
+}
+
+}  // namespace
+
+void add_run_options(CLI::App& cmd, RunOptions& o) {
+  for (const Parameter& p : parameters()) add_option(cmd, o, p);
+}
+
+void add_run_options(CLI::App& cmd, RunOptions& o, std::initializer_list<const char*> names) {
+  for (const char* name : names) {
+    const Parameter* p = find_parameter(name);
+    if (p == nullptr) throw std::logic_error(std::string("add_run_options: no parameter ") + name);
+    add_option(cmd, o, *p);
+  }
+}
+
+namespace {
 
 std::string read_text(const std::filesystem::path& p) {
   std::ifstream in(p, std::ios::binary);
@@ -143,18 +164,45 @@ std::filesystem::path program_dir() {
 }  // namespace
 
 void set_parameter(RunOptions& o, const std::string& name, const std::string& value) {
-  const auto it = setters().find(name);
-  if (it == setters().end()) {
+  const Parameter* p = find_parameter(name);
+  if (p == nullptr || !p->grid) {
     std::string msg = "unknown parameter \"" + name + "\" (known:";
     for (const auto& n : parameter_names()) msg += " " + n;
     throw std::invalid_argument(msg + ")");
   }
-  it->second(o, name, value);
+  std::visit(
+      [&](auto member) {
+        auto& field = o.*member;
+        using Field = std::remove_reference_t<decltype(field)>;
+        if constexpr (std::is_same_v<Field, bool>) {
+          field = one_of(name, value, {"on", "off"}) == "on";
+        } else if constexpr (std::is_same_v<Field, double>) {
+          field = cli::real_in(name, value, p->bounds);
+        } else if constexpr (std::is_same_v<Field, int>) {
+          field = static_cast<int>(cli::whole_in(name, value, p->bounds));
+        } else if constexpr (std::is_same_v<Field, std::uint64_t>) {
+          field = cli::natural(name, value);
+        } else {
+          field = p->kind == K::kChoice ? one_of(name, value, p->choices) : value;
+        }
+      },
+      p->member);
+}
+
+nlohmann::json run_options_json(const RunOptions& o) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const Parameter& p : parameters()) {
+    if (p.recorded) std::visit([&](auto member) { j[p.name] = o.*member; }, p.member);
+  }
+  return j;
 }
 
 std::vector<std::string> parameter_names() {
   std::vector<std::string> names;
-  for (const auto& [k, v] : setters()) names.push_back(k);
+  for (const Parameter& p : parameters()) {
+    if (p.grid) names.emplace_back(p.name);
+  }
+  std::sort(names.begin(), names.end());
   return names;
 }
 
@@ -298,6 +346,7 @@ nlohmann::json run_extra(const RunOptions& o, const Prepared& p) {
       {"options",
        {{"learner", o.learner}, {"coding", o.coding}, {"reward", o.reward}, {"starts", o.starts},
         {"place_cells", o.place_cells}, {"som_epochs", o.som_epochs}, {"som_batch", o.som_batch}}},
+      {"run_options", run_options_json(o)},
   };
 }
 

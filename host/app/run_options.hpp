@@ -71,12 +71,15 @@ inline constexpr cli::Bounds kCells{1, 100};
 inline constexpr cli::Bounds kThreads{0, 1024};
 }  // namespace bounds
 
-// Adds the options of RunOptions to a subcommand (all of them, or all but those a command fixes itself).
+// Adds the options of RunOptions to a subcommand: all of them, or the ones named (as in their table, run_options.cpp).
 void add_run_options(CLI::App& cmd, RunOptions& o);
+void add_run_options(CLI::App& cmd, RunOptions& o, std::initializer_list<const char*> names);
 // Sets one parameter by its option name (without the dashes), as the sweep grid does; throws
 // std::invalid_argument with a message naming the parameter.
 void set_parameter(RunOptions& o, const std::string& name, const std::string& value);
 [[nodiscard]] std::vector<std::string> parameter_names();
+// Every parameter that can change a run's results, by option name, with its value (parameters.json "run_options").
+[[nodiscard]] nlohmann::json run_options_json(const RunOptions& o);
 
 // The scenario as loaded, with the text it came from (for the SOM cache key and the run folder).
 struct LoadedScenario {

@@ -8,7 +8,12 @@
 #include <sstream>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
+#include "catalogue.hpp"
+#include "reproduce_nonstationary.hpp"
 #include "run_command.hpp"
+#include "run_options.hpp"
 
 namespace {
 
@@ -64,6 +69,48 @@ TEST(Program, an_unknown_option_or_value_exits_2) {
   EXPECT_EQ(run("train --epsilon 1.5").code, 2);
   EXPECT_EQ(run("reproduce no-such-experiment").code, 2);
   EXPECT_EQ(run("sweep --grid bogus=1,2 --no-cache").code, 2);
+}
+
+// The catalogue is the one list of experiments: --list prints it, `all` and the groups expand from it, and the
+// non-stationary module runs exactly the ids it lists under that group.
+TEST(Catalogue, list_json_names_every_id_and_the_groups_expand_as_before) {
+  const Ran r = wmaze::test::run_command(std::string(WMAZE_PROGRAM) + " reproduce --list --json 2>/dev/null");
+  ASSERT_EQ(r.code, 0) << r.output;
+  const nlohmann::json list = nlohmann::json::parse(r.output);
+  std::vector<std::string> ids, nonstationary;
+  nlohmann::json all;
+  for (const auto& e : list) {
+    ids.push_back(e.at("id").get<std::string>());
+    EXPECT_FALSE(e.at("title").get<std::string>().empty()) << e.dump();
+    if (e.at("group") == "nonstationary") nonstationary.push_back(ids.back());
+    if (e.at("id") == "all") all = e.at("runs");
+  }
+  EXPECT_EQ(nonstationary, wmaze::app::nonstationary_ids());
+  ASSERT_TRUE(all.is_array());
+  EXPECT_EQ(all.size(), 5u + wmaze::app::nonstationary_ids().size());  // the stationary five, then the rest
+  EXPECT_EQ(all[0], "sweep-som8");
+  EXPECT_EQ(ids, wmaze::app::catalogue_names());
+  EXPECT_EQ(run("reproduce lab-nowhere").code, 2);
+}
+
+// One declaration per parameter: every name `sweep --grid` takes is an option of `wmaze train`, and parameters.json
+// records each parameter that can change the results.
+TEST(Parameters, the_grid_names_are_the_options_and_parameters_json_records_them) {
+  const Ran help = run("train --help");
+  ASSERT_EQ(help.code, 0);
+  for (const std::string& name : wmaze::app::parameter_names()) {
+    EXPECT_NE(help.output.find("--" + name + " "), std::string::npos) << name;
+  }
+  wmaze::app::RunOptions o;
+  wmaze::app::set_parameter(o, "alpha", "0.5");
+  wmaze::app::set_parameter(o, "place-cells", "on");
+  const nlohmann::json j = wmaze::app::run_options_json(o);
+  EXPECT_EQ(j.at("alpha"), 0.5);
+  EXPECT_EQ(j.at("place-cells"), true);
+  EXPECT_EQ(j.at("seed"), 2008);
+  EXPECT_FALSE(j.contains("threads"));  // results do not depend on it
+  EXPECT_THROW(wmaze::app::set_parameter(o, "threads", "2"), std::invalid_argument);
+  EXPECT_THROW(wmaze::app::set_parameter(o, "alpha", "11"), std::invalid_argument);
 }
 
 TEST(Program, train_writes_a_run_folder_and_a_json_summary) {

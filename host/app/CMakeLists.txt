@@ -36,7 +36,7 @@ if(TARGET wmaze_app)
   target_link_libraries(wmaze PRIVATE wmaze_app)
   target_compile_definitions(wmaze PRIVATE WMAZE_HAS_EXPERIMENT)
 endif()
-target_compile_definitions(wmaze PRIVATE WMAZE_VERSION="${PROJECT_VERSION}")
+
 wmaze_warnings(wmaze)
 
 # The camera and vision subcommands (render, vision, vision calibrate) in their own library.

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "cli/number_options.hpp"
+#include "cli/version.hpp"
 
 #ifdef WMAZE_HAS_VISION
 #include "vision_commands.hpp"
@@ -23,7 +24,7 @@
 
 int main(int argc, char** argv) {
   CLI::App app{"wmaze - temporal-difference learning of spatial memory in a dry water maze"};
-  app.set_version_flag("--version", std::string("wmaze ") + WMAZE_VERSION);
+  app.set_version_flag("--version", wmaze::cli::version_line("wmaze"));
   app.require_subcommand(0, 1);
   std::function<int()> run;
 #ifdef WMAZE_HAS_EXPERIMENT

@@ -12,6 +12,7 @@
 #include <utility>
 
 #include "cli/number_options.hpp"
+#include "cli/version.hpp"
 #include "sim/devices/qemu_backend.hpp"
 #include "sim/devices/qemu_board.hpp"
 #include "sim/devices/simulator.hpp"
@@ -99,6 +100,8 @@ int main(int argc, char** argv) {
   bool lockstep = false;
   std::string watchdog = "robot";
   int inter_byte_timeout_ms = wmaze::firmware::link::kDefaultInterByteTimeoutMs;
+  app.set_version_flag("--version", wmaze::cli::version_line("wmaze-sim"));
+  app.option_defaults()->always_capture_default();  // --help shows every default
   app.add_option("--link-dir", link_dir, "Make DIR/pioneer and DIR/ir symlinks to the ptys (and DIR/camera.sock, DIR/control.sock)");
   app.add_flag("--own-link-dir", own_link_dir,
                "Remove --link-dir when this program ends, however it ends (the caller made it for this run)");

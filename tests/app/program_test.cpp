@@ -113,6 +113,18 @@ TEST(Parameters, the_grid_names_are_the_options_and_parameters_json_records_them
   EXPECT_THROW(wmaze::app::set_parameter(o, "alpha", "11"), std::invalid_argument);
 }
 
+// --version names the build: the project version and the git describe of the tree it was built from.
+TEST(Program, version_names_the_project_version_and_the_git_describe) {
+  const Ran r = run("--version");
+  ASSERT_EQ(r.code, 0);
+  EXPECT_EQ(r.output.rfind("wmaze 0.", 0), 0u) << r.output;
+  EXPECT_NE(r.output.find("(git "), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("unknown"), std::string::npos) << r.output;  // the tests run in a checkout
+  const Ran sim = wmaze::test::run_command(std::string(WMAZE_SIM_PROGRAM) + " --version");
+  ASSERT_EQ(sim.code, 0);
+  EXPECT_EQ(sim.output.substr(0, sim.output.find('(')), "wmaze-sim " + r.output.substr(6, r.output.find('(') - 6));
+}
+
 TEST(Program, train_writes_a_run_folder_and_a_json_summary) {
   const fs::path dir = scratch("train-json");
   const Ran r = run("train --no-cache --trials 2 --training 10 --evaluation 8 --json --out " + (dir / "run").string());

@@ -6,7 +6,6 @@
 namespace wmaze::firmware::arcos {
 namespace {
 
-constexpr float kPi = 3.14159265358979f;
 constexpr float kMoveToleranceMm = 1.0f;
 constexpr float kHeadingToleranceDeg = 0.5f;
 constexpr float kAtRest = 0.5f;  // mm/s or deg/s below which a speed counts as zero

@@ -6,7 +6,6 @@
 namespace wmaze::firmware::arcos {
 namespace {
 
-constexpr float kPi = 3.14159265358979f;
 
 float wrap_rad(float rad) {
   while (rad > kPi) rad -= 2.0f * kPi;

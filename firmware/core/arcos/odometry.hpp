@@ -3,6 +3,7 @@
 
 #include <cstdint>
 
+#include "firmware/core/arcos/params.hpp"
 #include "firmware/hal/encoders.hpp"
 
 namespace wmaze::firmware::arcos {

@@ -13,7 +13,6 @@ namespace {
 
 namespace cmd = protocol::command;
 
-constexpr float kPi = 3.14159265358979f;
 constexpr const char* kSerial = "wm0001";
 constexpr const char* kFirmwareVersion = "1.0";
 

@@ -239,21 +239,7 @@ void ArcosClient::disconnect() {
 }
 
 bool ArcosClient::reconnect() {
-  const auto deadline = std::chrono::steady_clock::now() + options_.reconnect_window;
-  do {
-    ++session_.stats().reconnects;
-    try {
-      session_.open(path_, options_.session.baud);
-      open_session();
-      return true;
-    } catch (const io::IoError&) {
-      // The device (or its link) is not back yet: wait a little on the wall clock and retry.
-      session_.run_until([] { return false; }, std::chrono::milliseconds(200));
-    } catch (const LinkError&) {
-      session_.run_until([] { return false; }, std::chrono::milliseconds(50));
-    }
-  } while (std::chrono::steady_clock::now() < deadline);
-  return false;
+  return session_.reconnect(path_, options_.session.baud, options_.reconnect_window, [this] { open_session(); });
 }
 
 void ArcosClient::on_frame(const protocol::FrameView& frame) {

@@ -66,20 +66,7 @@ void IrClient::disconnect() {
 }
 
 bool IrClient::reconnect() {
-  const auto deadline = std::chrono::steady_clock::now() + options_.reconnect_window;
-  do {
-    ++session_.stats().reconnects;
-    try {
-      session_.open(path_, options_.session.baud);
-      open_session();
-      return true;
-    } catch (const io::IoError&) {
-      session_.run_until([] { return false; }, std::chrono::milliseconds(200));
-    } catch (const LinkError&) {
-      session_.run_until([] { return false; }, std::chrono::milliseconds(50));
-    }
-  } while (std::chrono::steady_clock::now() < deadline);
-  return false;
+  return session_.reconnect(path_, options_.session.baud, options_.reconnect_window, [this] { open_session(); });
 }
 
 bool IrClient::set_threshold(int raw) { return session_.send_int(protocol::command::kIrThresh, raw); }

@@ -71,6 +71,25 @@ void LinkSession::on_event(const protocol::DecoderEvent& e) {
   }
 }
 
+bool LinkSession::reconnect(const std::string& path, unsigned baud, std::chrono::steady_clock::duration window,
+                            const std::function<void()>& open_session) {
+  const auto deadline = std::chrono::steady_clock::now() + window;
+  do {
+    ++stats_.reconnects;
+    try {
+      open(path, baud);
+      open_session();
+      return true;
+    } catch (const io::IoError&) {
+      // The device (or its link) is not back yet: wait a little on the wall clock and retry.
+      run_until([] { return false; }, std::chrono::milliseconds(200));
+    } catch (const LinkError&) {
+      run_until([] { return false; }, std::chrono::milliseconds(50));
+    }
+  } while (std::chrono::steady_clock::now() < deadline);
+  return false;
+}
+
 bool LinkSession::send(std::span<const std::uint8_t> frame) {
   if (frame.empty()) return false;
   if (!port_.write(frame)) {

@@ -76,6 +76,10 @@ class LinkSession {
   void close();
   // SYNC0/1/2 with retries as ARIA does them; throws LinkError.
   DeviceIdentity handshake(const SessionOptions& options);
+  // Opens `path` again and runs `open_session` (the client's handshake and set-up) until it succeeds or `window`
+  // of wall time has passed, each attempt counted in stats().reconnects; false when the window passed.
+  bool reconnect(const std::string& path, unsigned baud, std::chrono::steady_clock::duration window,
+                 const std::function<void()>& open_session);
 
   void set_on_frame(OnFrame on_frame) { on_frame_ = std::move(on_frame); }
   // A silence this long (wall time) inside a frame abandons it, counted as timed_out (0: never), as ARIA's

@@ -20,6 +20,7 @@ struct RenderOptions {
   std::uint64_t seed = 1;
   bool ideal = false;
   bool force = false;
+  bool json = false;
 };
 
 int run_render(const RenderOptions& o) {
@@ -71,10 +72,21 @@ int run_render(const RenderOptions& o) {
                                 {"calibration", stem + ".yml"},
                                 {"lighting", {{"exposure", light.exposure}, {"colour_temperature_k", light.colour_temperature_k}}},
                                 {"panels", truth_to_json(panels)}});
-    std::cout << (dir / (stem + ".png")).string() << ": " << image.cols << " x " << image.rows << ", "
-              << panels.size() << " panels visible, exposure " << light.exposure << ", " << light.colour_temperature_k << " K\n";
+    truth["cameras"].back()["size"] = {image.cols, image.rows};
   }
   std::ofstream(dir / "truth.json") << truth.dump(2) << '\n';
+  // The result computed; now the report: the same truth.json on stdout, or a line per file.
+  if (o.json) {
+    nlohmann::json out = truth;
+    out["folder"] = dir.string();
+    std::cout << out.dump(2) << '\n';
+    return 0;
+  }
+  for (const nlohmann::json& c : truth["cameras"]) {
+    std::cout << (dir / c["image"].get<std::string>()).string() << ": " << c["size"][0] << " x " << c["size"][1] << ", "
+              << c["panels"].size() << " panels visible, exposure " << c["lighting"]["exposure"].get<double>() << ", "
+              << c["lighting"]["colour_temperature_k"].get<double>() << " K\n";
+  }
   std::cout << (dir / "truth.json").string() << ": ground truth (distorted and undistorted boxes, perceptual vector)\n";
   return 0;
 }
@@ -89,6 +101,7 @@ void add_render_command(CLI::App& app, std::function<int()>& run) {
   cmd->add_option("--seed", o->seed, "Seed of the lighting and sensor-noise stream")->capture_default_str();
   cmd->add_flag("--ideal", o->ideal, "Even light and a perfect sensor (the lens stays)");
   cmd->add_flag("--force", o->force, "Overwrite existing output files");
+  cmd->add_flag("--json", o->json, "Print the ground truth (truth.json, with the folder) as JSON instead of a line per file");
   cmd->callback([o, &run] { run = [o] { return guarded([o] { return run_render(*o); }); }; });
 }
 

@@ -1,4 +1,6 @@
 // `wmaze reproduce ID`: the thesis' stationary experiments (§4.2.1), our numbers beside Tables 4.3-4.7.
+#include <unistd.h>
+
 #include <chrono>
 #include <cstdio>
 #include <ctime>
@@ -255,8 +257,50 @@ int list_catalogue(bool json) {
   return 0;
 }
 
+int reproduce(const ReproduceArgs& a);
+
+// --json: the report goes to stderr while the experiments run, then their tables.json (what every run writes)
+// to stdout, so that stdout is one JSON document.
+int reproduce_as_json(const ReproduceArgs& a) {
+  ReproduceArgs b = a;
+  b.json = false;
+  b.out = run_folder(a.out, "reproduce-" + a.id).string();
+  std::fflush(stdout);
+  const int saved = ::dup(STDOUT_FILENO);
+  ::dup2(STDERR_FILENO, STDOUT_FILENO);
+  const auto restore = [saved] {
+    std::fflush(stdout);
+    ::dup2(saved, STDOUT_FILENO);
+    ::close(saved);
+  };
+  int code = 0;
+  try {
+    code = reproduce(b);
+  } catch (...) {
+    restore();
+    throw;
+  }
+  restore();
+  if (code != 0) return code;
+  const auto read = [](const std::filesystem::path& p) {
+    std::ifstream in(p);
+    return nlohmann::json::parse(in);
+  };
+  const std::filesystem::path folder(b.out);
+  nlohmann::json out;
+  if (a.id == "lab") {
+    out = nlohmann::json::array();
+    for (const std::string& id : experiments_of(a.id)) out.push_back(read(folder / id / "tables.json"));
+  } else {
+    out = read(folder / "tables.json");
+  }
+  std::printf("%s\n", nlohmann::json{{"folder", folder.string()}, {"tables", out}}.dump(2).c_str());
+  return 0;
+}
+
 int reproduce(const ReproduceArgs& a) {
   if (a.list) return list_catalogue(a.json);
+  if (a.json) return reproduce_as_json(a);
   if (a.id.empty()) throw UsageError("reproduce: name an experiment or a group (--list shows them)");
   std::vector<std::string> ids = experiments_of(a.id);
   if (ids.empty()) throw UsageError("reproduce: " + unknown_experiment(a.id));
@@ -344,7 +388,9 @@ void add_reproduce_command(CLI::App& app, std::function<int()>& run_fn) {
   for (const std::string& n : catalogue_names()) ids_help += " " + n;
   cmd->add_option("id", args->id, ids_help)->check(CLI::IsMember(catalogue_names()));
   cmd->add_flag("--list", args->list, "List the experiments and groups: thesis reference, what each runs");
-  cmd->add_flag("--json", args->json, "With --list: as JSON");
+  cmd->add_flag("--json", args->json,
+                "Print the results (the run folder's tables.json) as JSON on stdout, the report on stderr; with --list, "
+                "the catalogue");
   cmd->add_option("--trials", args->trials, "Trials per cell (default: as the thesis, 25; place-cells 8)")
       ->check(cli::range(1, 100000));
   add_run_options(*cmd, args->base, {"scenario", "seed", "threads", "coding", "mu", "som-epochs", "cache-dir", "no-cache"});

@@ -125,6 +125,37 @@ TEST(Program, version_names_the_project_version_and_the_git_describe) {
   EXPECT_EQ(sim.output.substr(0, sim.output.find('(')), "wmaze-sim " + r.output.substr(6, r.output.find('(') - 6));
 }
 
+// --json on the commands that print results: stdout is one JSON document of a documented shape.
+TEST(Program, reproduce_and_render_print_their_results_as_json) {
+  const fs::path dir = scratch("json");
+  const Ran rep = wmaze::test::run_command(std::string(WMAZE_PROGRAM) + " reproduce constant-reward --trials 1 --no-cache --json --out " +
+                                           (dir / "rep").string() + " 2>/dev/null");
+  ASSERT_EQ(rep.code, 0) << rep.output;
+  const nlohmann::json r = nlohmann::json::parse(rep.output);
+  EXPECT_EQ(r.at("folder"), (dir / "rep").string());
+  ASSERT_EQ(r.at("tables").size(), 1u);
+  const nlohmann::json& t = r.at("tables")[0];
+  EXPECT_EQ(t.at("experiment"), "constant-reward");
+  ASSERT_EQ(t.at("cells").size(), 2u);
+  for (const auto& c : t.at("cells")) {
+    EXPECT_GT(c.at("evaluation").at("mean_moves").get<double>(), 0.0);
+    EXPECT_EQ(c.at("evaluation").at("ci95").size(), 2u);
+  }
+  const Ran ren = wmaze::test::run_command(std::string(WMAZE_PROGRAM) + " render --pose 2,2,0 --json --out " +
+                                           (dir / "ren").string() + " 2>/dev/null");
+  ASSERT_EQ(ren.code, 0) << ren.output;
+  const nlohmann::json g = nlohmann::json::parse(ren.output);
+  EXPECT_EQ(g.at("folder"), (dir / "ren").string());
+  ASSERT_GE(g.at("cameras").size(), 1u);
+  for (const auto& c : g.at("cameras")) {
+    EXPECT_TRUE(fs::exists(dir / "ren" / c.at("image").get<std::string>()));
+    EXPECT_EQ(c.at("size").size(), 2u);
+    EXPECT_TRUE(c.at("panels").is_array());
+  }
+  EXPECT_FALSE(g.at("perceptual_vector").empty());
+  fs::remove_all(dir);
+}
+
 TEST(Program, train_writes_a_run_folder_and_a_json_summary) {
   const fs::path dir = scratch("train-json");
   const Ran r = run("train --no-cache --trials 2 --training 10 --evaluation 8 --json --out " + (dir / "run").string());

@@ -116,39 +116,30 @@ int run_cameras(const VisionOptions& o) {
     }
     std::optional<vision::CameraCalibration> cal;
     if (!o.calibrations.empty()) cal = vision::load_calibration(o.calibrations.size() == 1 ? o.calibrations[0] : o.calibrations[i]);
-    switch (spec.kind) {
-      case io::CameraSpec::Kind::kDc1394:
-        sources.push_back(std::make_unique<io::Dc1394Camera>(spec.argument));
-        break;
-      case io::CameraSpec::Kind::kFiles:
-        sources.push_back(std::make_unique<io::FileCamera>(spec.argument));
-        break;
-      case io::CameraSpec::Kind::kSim: {
-        if (spec.argument != "local") {
-          // wmaze-sim's socket: each --camera sim:PATH takes the next camera of that simulator.
-          auto& link = links[spec.argument];
-          if (!link) link = std::make_shared<io::SimImageLink>(o.cameras[i]);
-          const int cam = link_cameras[spec.argument]++;
-          sources.push_back(std::make_unique<io::SimSocketCamera>(link, cam));
-          if (!cal) cal = calibration_of(link->cameras()[static_cast<std::size_t>(cam)]);
-          break;
-        }
-        if (!renderer) {
-          world::Scenario scenario = world::load_scenario(scenario_file(o.scenario));
-          renderer = std::make_shared<world::Renderer>(scenario);
-        }
-        const int cam = sim_cameras++;
-        if (cam >= renderer->camera_count()) throw VisionInputError("--camera sim:local: the scenario has only " + std::to_string(renderer->camera_count()) + " camera(s)");
-        const world::Pose pose = parse_pose(o.pose);
-        auto rng = std::make_shared<world::Rng>(o.seed + static_cast<std::uint64_t>(cam));
-        sources.push_back(std::make_unique<io::FunctionCamera>(
-            "rendered camera " + std::to_string(cam) + " of " + o.scenario, [renderer, rng, pose, cam](cv::Mat& out) {
-              renderer->render(pose, cam, world::draw_lighting(renderer->params(), *rng), *rng, out);
-              return true;
-            }));
-        if (!cal) cal = calibration_of(renderer->lens(cam));
-        break;
+    if (std::unique_ptr<io::CameraSource> camera = io::open_camera(spec)) {
+      sources.push_back(std::move(camera));
+    } else if (spec.argument != "local") {
+      // wmaze-sim's socket: each --camera sim:PATH takes the next camera of that simulator.
+      auto& link = links[spec.argument];
+      if (!link) link = std::make_shared<io::SimImageLink>(o.cameras[i]);
+      const int cam = link_cameras[spec.argument]++;
+      sources.push_back(std::make_unique<io::SimSocketCamera>(link, cam));
+      if (!cal) cal = calibration_of(link->cameras()[static_cast<std::size_t>(cam)]);
+    } else {
+      if (!renderer) {
+        world::Scenario scenario = world::load_scenario(scenario_file(o.scenario));
+        renderer = std::make_shared<world::Renderer>(scenario);
       }
+      const int cam = sim_cameras++;
+      if (cam >= renderer->camera_count()) throw VisionInputError("--camera sim:local: the scenario has only " + std::to_string(renderer->camera_count()) + " camera(s)");
+      const world::Pose pose = parse_pose(o.pose);
+      auto rng = std::make_shared<world::Rng>(o.seed + static_cast<std::uint64_t>(cam));
+      sources.push_back(std::make_unique<io::FunctionCamera>(
+          "rendered camera " + std::to_string(cam) + " of " + o.scenario, [renderer, rng, pose, cam](cv::Mat& out) {
+            renderer->render(pose, cam, world::draw_lighting(renderer->params(), *rng), *rng, out);
+            return true;
+          }));
+      if (!cal) cal = calibration_of(renderer->lens(cam));
     }
     if (!cal) throw VisionInputError("--camera " + o.cameras[i] + ": give --calibration FILE for it (wmaze vision calibrate makes one)");
     pipelines.push_back(std::make_unique<vision::PanelPipeline>(config, *cal));

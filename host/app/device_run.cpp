@@ -137,16 +137,9 @@ std::unique_ptr<PipelinePerception> camera_perception(const DeviceOptions& d, co
     } catch (const io::CameraError& e) {
       throw UsageError(std::string("--camera: ") + e.what());
     }
-    switch (spec.kind) {
-      case io::CameraSpec::Kind::kDc1394:
-        sources.push_back(std::make_unique<io::Dc1394Camera>(spec.argument));
-        break;
-      case io::CameraSpec::Kind::kFiles:
-        sources.push_back(std::make_unique<io::FileCamera>(spec.argument));
-        break;
-      case io::CameraSpec::Kind::kSim:
-        throw UsageError("--camera " + spec_text + ": wmaze-sim's socket cannot be mixed with other cameras");
-    }
+    std::unique_ptr<io::CameraSource> camera = io::open_camera(spec);
+    if (!camera) throw UsageError("--camera " + spec_text + ": wmaze-sim's socket cannot be mixed with other cameras");
+    sources.push_back(std::move(camera));
   }
   return std::make_unique<PipelinePerception>(config, std::move(sources), calibrations);
 }

@@ -1,6 +1,9 @@
 // The checks every frame passes, and --camera parsing.
 #include "camera_source.hpp"
 
+#include "dc1394_camera.hpp"
+#include "file_camera.hpp"
+
 #include <cctype>
 
 namespace wmaze::io {
@@ -38,6 +41,15 @@ CameraSpec parse_camera_spec(const std::string& text) {
     throw CameraError(usage);
   }
   return s;
+}
+
+std::unique_ptr<CameraSource> open_camera(const CameraSpec& spec) {
+  switch (spec.kind) {
+    case CameraSpec::Kind::kDc1394: return std::make_unique<Dc1394Camera>(spec.argument);
+    case CameraSpec::Kind::kFiles: return std::make_unique<FileCamera>(spec.argument);
+    case CameraSpec::Kind::kSim: return nullptr;
+  }
+  return nullptr;
 }
 
 }  // namespace wmaze::io

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <opencv2/core.hpp>
 #include <stdexcept>
 #include <string>
@@ -43,5 +44,9 @@ struct CameraSpec {
 };
 // Throws CameraError naming the option and the accepted forms.
 [[nodiscard]] CameraSpec parse_camera_spec(const std::string& text);
+
+// The camera of a dc1394 or files spec, opened (throws CameraError when it cannot be); nullptr for sim:, whose
+// frames come from a simulator the caller sets up (its socket, or a renderer of its own).
+[[nodiscard]] std::unique_ptr<CameraSource> open_camera(const CameraSpec& spec);
 
 }  // namespace wmaze::io

@@ -13,7 +13,8 @@ EpisodeOutcome run_episode(Robot& robot, const StateFunction& state_of, learn::L
     path->push_back(robot.pose());
   }
   robot.perceive(perception);
-  int state = state_of(perception, robot);
+  int node = -1;  // the last BMU: where the next search starts (consecutive perceptions are alike)
+  int state = state_of(perception, robot, &node);
   learner.observe(perception);
   learner.new_episode(state, env);
   for (;;) {
@@ -36,7 +37,7 @@ EpisodeOutcome run_episode(Robot& robot, const StateFunction& state_of, learn::L
     env.goal = step.goal;
     out.obstacles += step.obstacle ? 1 : 0;
     robot.perceive(perception);
-    state = state_of(perception, robot);
+    state = state_of(perception, robot, &node);
   }
   out.moves = env.moves_n;
   out.found = env.goal;

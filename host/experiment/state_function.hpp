@@ -21,8 +21,13 @@ class StateFunction {
   [[nodiscard]] bool uses_place_cells() const noexcept { return cells_.has_value(); }
   [[nodiscard]] const learn::Som& som() const noexcept { return *som_; }
 
-  [[nodiscard]] int operator()(const Eigen::VectorXf& perception, const Robot& robot) const {
-    const int node = som_->bmu(perception);
+  // `last_node` (optional, in and out): the node of the previous call, a hint that makes the search faster and
+  // never changes its result; replaced by this call's node.
+  [[nodiscard]] int operator()(const Eigen::VectorXf& perception, const Robot& robot, int* last_node = nullptr) const {
+    const int node = som_->bmu(perception, last_node != nullptr ? *last_node : -1);
+    if (last_node != nullptr) {
+      *last_node = node;
+    }
     if (!cells_) {
       return node;
     }

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <fstream>
 #include <limits>
@@ -18,48 +19,105 @@ namespace {
 
 constexpr const char* kFormat = "wmaze-som-1";
 
-// Squared distances of x to every node. Blocks of 32 nodes stay in four 8-float vector registers while the
-// dimensions run past (GCC vector extensions, lowered per ISA clone). Every distance is summed over the dimensions
-// in the same order in every clone and this file is compiled without FMA contraction, so the clones agree bit for bit.
+// Squared distances of x to every node. Blocks of 32 nodes stay in vector registers (GCC vector extensions; two
+// zmm with AVX-512, four ymm with AVX2, eight xmm on baseline x86-64: one version per ISA, the widest the CPU runs is
+// picked at load time) while the dimensions run past. Every lane sums (c - x)^2 over the dimensions in the order
+// d = 0, 1, ..., dim - 1, and this file is compiled without FMA contraction, so every version gives each node the
+// float the plain scalar loop gives.
+//
+// With `prune` (partial distance search): the block holding `first_node` runs first, the others after it in index
+// order, and `bound` is the smallest distance finished so far. A partial sum of non-negative terms never decreases
+// (round-to-nearest addition is monotone), so once every lane of a block is above the bound, none of its nodes can be
+// the minimum or tie with it: the block stops there and its distances are written as +inf. The first index of the
+// minimum is then the same as over the exact distances. For a finite codebook (what load and train give) no distance
+// is NaN; an input with a NaN makes every distance NaN, every comparison false, and nothing is pruned.
+using Float16 = float __attribute__((vector_size(64)));
 using Float8 = float __attribute__((vector_size(32)));
+using Float4 = float __attribute__((vector_size(16)));
 
-__attribute__((target_clones("avx2", "default"))) void squared_distances(
-    const float* __restrict codebook, int nodes, int dim, const float* __restrict x, float* __restrict out) noexcept {
-  int base = 0;
-  for (; base + 32 <= nodes; base += 32) {
-    Float8 a0{}, a1{}, a2{}, a3{};
+constexpr int kBlock = 64;
+constexpr int kCheckEvery = 8;  // dimensions between two pruning tests
+
+__attribute__((always_inline)) inline float smallest_lane(const Float4& m4) noexcept {
+  const float a = m4[0] < m4[2] ? m4[0] : m4[2];
+  const float b = m4[1] < m4[3] ? m4[1] : m4[3];
+  return a < b ? a : b;
+}
+__attribute__((always_inline)) inline float smallest_lane(const Float8& m8) noexcept {
+  const Float4 lo = __builtin_shufflevector(m8, m8, 0, 1, 2, 3);
+  const Float4 hi = __builtin_shufflevector(m8, m8, 4, 5, 6, 7);
+  return smallest_lane(lo < hi ? lo : hi);
+}
+__attribute__((always_inline)) inline float smallest_lane(const Float16& m16) noexcept {
+  const Float8 lo = __builtin_shufflevector(m16, m16, 0, 1, 2, 3, 4, 5, 6, 7);
+  const Float8 hi = __builtin_shufflevector(m16, m16, 8, 9, 10, 11, 12, 13, 14, 15);
+  return smallest_lane(lo < hi ? lo : hi);
+}
+
+// V: the ISA's native float vector; a block is kBlock / lanes of them. Writes the distances (a pruned block's are
+// left unwritten) and each block's smallest distance (+inf when pruned) to block_min; returns the smallest of all.
+template <class V>
+__attribute__((always_inline)) inline float distances_kernel(const float* __restrict codebook, int nodes, int dim,
+                                                            const float* __restrict x, int first_node, bool prune,
+                                                            float* __restrict out,
+                                                            float* __restrict block_min) noexcept {
+  constexpr int kLanes = static_cast<int>(sizeof(V) / sizeof(float));
+  constexpr int kVectors = kBlock / kLanes;
+  const int blocks = nodes / kBlock;
+  const int first = first_node >= 0 && first_node < blocks * kBlock ? first_node / kBlock : 0;
+  float bound = std::numeric_limits<float>::infinity();
+  for (int k = 0; k < blocks; ++k) {
+    const int block = k == 0 ? first : (k <= first ? k - 1 : k);  // the first block, then the rest in index order
+    const int base = block * kBlock;
     const float* col = codebook + base;
-    for (int d = 0; d < dim; ++d, col += nodes) {
-      const float xd = x[d];
-      Float8 v0, v1, v2, v3;
-      std::memcpy(&v0, col, sizeof v0);
-      std::memcpy(&v1, col + 8, sizeof v1);
-      std::memcpy(&v2, col + 16, sizeof v2);
-      std::memcpy(&v3, col + 24, sizeof v3);
-      v0 -= xd;
-      v1 -= xd;
-      v2 -= xd;
-      v3 -= xd;
-      a0 += v0 * v0;
-      a1 += v1 * v1;
-      a2 += v2 * v2;
-      a3 += v3 * v3;
+    V acc[kVectors] = {};
+    bool pruned = false;
+    for (int d0 = 0; d0 < dim; d0 += kCheckEvery) {
+      const int d1 = std::min(dim, d0 + kCheckEvery);
+      for (int d = d0; d < d1; ++d, col += nodes) {
+        const float xd = x[d];
+        for (int v = 0; v < kVectors; ++v) {
+          V diff;
+          std::memcpy(&diff, col + v * kLanes, sizeof diff);
+          diff -= xd;
+          acc[v] += diff * diff;
+        }
+      }
+      if (prune && d1 < dim) {
+        V m = acc[0];
+        for (int v = 1; v < kVectors; ++v) m = acc[v] < m ? acc[v] : m;
+        if (smallest_lane(m) > bound) {
+          pruned = true;
+          break;
+        }
+      }
     }
-    std::memcpy(out + base, &a0, sizeof a0);
-    std::memcpy(out + base + 8, &a1, sizeof a1);
-    std::memcpy(out + base + 16, &a2, sizeof a2);
-    std::memcpy(out + base + 24, &a3, sizeof a3);
+    if (pruned) {
+      block_min[block] = std::numeric_limits<float>::infinity();
+      continue;
+    }
+    V m = acc[0];
+    for (int v = 0; v < kVectors; ++v) {
+      std::memcpy(out + base + v * kLanes, &acc[v], sizeof acc[v]);
+      m = acc[v] < m ? acc[v] : m;
+    }
+    const float smallest = smallest_lane(m);
+    block_min[block] = smallest;
+    bound = smallest < bound ? smallest : bound;
   }
-  for (; base + 8 <= nodes; base += 8) {
-    Float8 a0{};
+  int base = blocks * kBlock;
+  for (; base + kLanes <= nodes; base += kLanes) {
+    V acc{};
     const float* col = codebook + base;
     for (int d = 0; d < dim; ++d, col += nodes) {
-      Float8 v0;
-      std::memcpy(&v0, col, sizeof v0);
-      v0 -= x[d];
-      a0 += v0 * v0;
+      V diff;
+      std::memcpy(&diff, col, sizeof diff);
+      diff -= x[d];
+      acc += diff * diff;
     }
-    std::memcpy(out + base, &a0, sizeof a0);
+    std::memcpy(out + base, &acc, sizeof acc);
+    const float smallest = smallest_lane(acc);
+    bound = smallest < bound ? smallest : bound;
   }
   for (int n = base; n < nodes; ++n) {
     float acc = 0.0F;
@@ -68,30 +126,38 @@ __attribute__((target_clones("avx2", "default"))) void squared_distances(
       acc += diff * diff;
     }
     out[n] = acc;
+    bound = acc < bound ? acc : bound;
   }
+  return bound;
 }
 
-// The first index of the smallest value: the exact minimum by vector min (order-free), then the first match.
-__attribute__((target_clones("avx2", "default"))) int argmin_first(const float* __restrict v, int n) noexcept {
-  float best = v[0];
-  int i = 0;
-  if (n >= 8) {
-    Float8 m;
-    std::memcpy(&m, v, sizeof m);
-    for (i = 8; i + 8 <= n; i += 8) {
-      Float8 w;
-      std::memcpy(&w, v + i, sizeof w);
-      m = w < m ? w : m;
-    }
-    for (int k = 0; k < 8; ++k) {
-      best = m[k] < best ? m[k] : best;
+// One version per ISA (GCC function multi-versioning), each with vectors of its native width: a wider vector type
+// than the ISA has is lowered through memory, ten times slower.
+__attribute__((target("default"))) float squared_distances(const float* codebook, int nodes, int dim, const float* x,
+                                                           int first_node, bool prune, float* out, float* block_min) noexcept {
+  return distances_kernel<Float4>(codebook, nodes, dim, x, first_node, prune, out, block_min);
+}
+__attribute__((target("avx2"))) float squared_distances(const float* codebook, int nodes, int dim, const float* x,
+                                                       int first_node, bool prune, float* out, float* block_min) noexcept {
+  return distances_kernel<Float8>(codebook, nodes, dim, x, first_node, prune, out, block_min);
+}
+__attribute__((target("avx512f"))) float squared_distances(const float* codebook, int nodes, int dim, const float* x,
+                                                           int first_node, bool prune, float* out, float* block_min) noexcept {
+  return distances_kernel<Float16>(codebook, nodes, dim, x, first_node, prune, out, block_min);
+}
+
+// The first node whose distance is `best` (the smallest, as the kernel returned it; n - 1 when none is, as for a NaN
+// minimum): the first block whose smallest distance it is, then the first node in it; the tail after the blocks last.
+int first_index_of(const float* dist, const float* block_min, int n, float best) noexcept {
+  const int blocks = n / kBlock;
+  int first = std::min(blocks * kBlock, n - 1);
+  for (int b = 0; b < blocks; ++b) {
+    if (block_min[b] == best) {
+      first = b * kBlock;
+      break;
     }
   }
-  for (; i < n; ++i) {
-    best = v[i] < best ? v[i] : best;
-  }
-  int first = 0;
-  while (first + 1 < n && v[first] != best) {  // bounded: a NaN never equals itself
+  while (first + 1 < n && dist[first] != best) {
     ++first;
   }
   return first;
@@ -115,17 +181,19 @@ void Som::set_codebook(const Codebook& codebook) {
   codebook_ = codebook;
 }
 
-int Som::bmu(const float* x) const noexcept {
-  constexpr int kStackNodes = 512;
+int Som::bmu(const float* x, int hint) const noexcept {
+  constexpr int kStackNodes = 1024;
   const int n = nodes();
   if (n <= kStackNodes) {
     float dist[kStackNodes];
-    squared_distances(codebook_.data(), n, dim(), x, dist);
-    return argmin_first(dist, n);
+    float block_min[kStackNodes / kBlock];
+    const float best = squared_distances(codebook_.data(), n, dim(), x, hint, true, dist, block_min);
+    return first_index_of(dist, block_min, n, best);
   }
-  std::vector<float> dist(static_cast<std::size_t>(n));
-  squared_distances(codebook_.data(), n, dim(), x, dist.data());
-  return argmin_first(dist.data(), n);
+  std::vector<float> dist(static_cast<std::size_t>(n) + static_cast<std::size_t>(n / kBlock));
+  float* block_min = dist.data() + n;
+  const float best = squared_distances(codebook_.data(), n, dim(), x, hint, true, dist.data(), block_min);
+  return first_index_of(dist.data(), block_min, n, best);
 }
 
 double Som::grid_distance_sq(int a, int b) const noexcept {
@@ -247,10 +315,12 @@ double Som::topographic_error(const Eigen::MatrixXf& data) const {
     return 0.0;
   }
   std::vector<float> dist(static_cast<std::size_t>(nodes()));
+  std::vector<float> block_min(static_cast<std::size_t>(nodes() / kBlock));
   int errors = 0;
   for (Eigen::Index s = 0; s < data.cols(); ++s) {
-    squared_distances(codebook_.data(), nodes(), dim(), data.col(s).data(), dist.data());
-    const int first = argmin_first(dist.data(), nodes());
+    const float smallest =
+        squared_distances(codebook_.data(), nodes(), dim(), data.col(s).data(), -1, false, dist.data(), block_min.data());
+    const int first = first_index_of(dist.data(), block_min.data(), nodes(), smallest);
     int second = -1;
     for (int n = 0; n < nodes(); ++n) {
       if (n != first && (second < 0 || dist[static_cast<std::size_t>(n)] < dist[static_cast<std::size_t>(second)])) {

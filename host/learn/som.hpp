@@ -56,8 +56,10 @@ class Som {
   void set_codebook(const Codebook& codebook);
 
   // The node whose codebook vector is nearest (Euclidean; ties to the lowest index). x has dim() entries.
-  [[nodiscard]] int bmu(const float* x) const noexcept;
-  [[nodiscard]] int bmu(const Eigen::VectorXf& x) const noexcept { return bmu(x.data()); }
+  // `hint` (a node, e.g. the previous BMU of a moving robot) changes only the speed: its block of nodes is searched
+  // first, so that the others can stop early once they cannot come nearer (docs/learning.md §1).
+  [[nodiscard]] int bmu(const float* x, int hint = -1) const noexcept;
+  [[nodiscard]] int bmu(const Eigen::VectorXf& x, int hint = -1) const noexcept { return bmu(x.data(), hint); }
 
   // Initialise from distinct random training samples (samples are columns of data: dim x N).
   void init_from_samples(const Eigen::MatrixXf& data, std::mt19937_64& rng);

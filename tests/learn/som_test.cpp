@@ -76,6 +76,64 @@ TEST(Som, bmu_ties_go_to_the_lowest_index) {
   EXPECT_EQ(som.bmu(x), 1);
 }
 
+// The plain loop in float, dimensions in order, first strict minimum: the BMU the fast search must give exactly.
+int sequential_bmu(const Som& som, const Eigen::VectorXf& x) {
+  int best = 0;
+  float best_d = 0.0F;
+  for (int n = 0; n < som.nodes(); ++n) {
+    float d = 0.0F;
+    for (int k = 0; k < som.dim(); ++k) {
+      const float diff = som.codebook()(n, k) - x[k];
+      d += diff * diff;
+    }
+    if (n == 0 || d < best_d) {
+      best_d = d;
+      best = n;
+    }
+  }
+  return best;
+}
+
+// Maps shaped like the trained ones: whole-pixel inputs with many empty (0) bins, codebooks with exact zeros and
+// repeated rows (exact ties), every block size and tail the search has, and hints of every kind.
+TEST(Som, bmu_with_any_hint_is_the_sequential_float_minimum_ties_included) {
+  std::mt19937_64 gen(17);
+  const int shapes[][2] = {{1, 1}, {3, 1}, {4, 2}, {4, 4}, {31, 1}, {32, 1}, {33, 1}, {6, 8}, {8, 8}, {9, 9},
+                           {12, 12}, {20, 20}, {32, 32}, {33, 34}};
+  for (const auto& shape : shapes) {
+    for (const int dim : {1, 7, 8, 9, 54}) {
+      Som som(shape[0], shape[1], dim);
+      const int nodes = som.nodes();
+      Som::Codebook cb(nodes, dim);
+      for (int n = 0; n < nodes; ++n) {
+        const bool copy = n > 0 && uniform_index(gen, 4) == 0;
+        const int from = copy ? static_cast<int>(uniform_index(gen, static_cast<std::uint64_t>(n))) : n;
+        for (int k = 0; k < dim; ++k) {
+          cb(n, k) = copy ? cb(from, k)
+                          : (uniform_index(gen, 3) == 0 ? 0.0F : static_cast<float>(uniform(gen, 0.0, 120.0)));
+        }
+      }
+      som.set_codebook(cb);
+      for (int t = 0; t < 60; ++t) {
+        Eigen::VectorXf x(dim);
+        if (t % 5 == 0) {
+          x = cb.row(static_cast<Eigen::Index>(uniform_index(gen, static_cast<std::uint64_t>(nodes)))).transpose();
+        } else {
+          for (int k = 0; k < dim; ++k) {
+            x[k] = uniform_index(gen, 2) == 0 ? 0.0F : static_cast<float>(uniform_index(gen, 121));
+          }
+        }
+        const int expected = sequential_bmu(som, x);
+        ASSERT_EQ(som.bmu(x), expected) << nodes << " nodes, dim " << dim;
+        for (const int hint : {0, nodes - 1, expected, static_cast<int>(uniform_index(gen, static_cast<std::uint64_t>(nodes))),
+                               nodes + 5}) {
+          ASSERT_EQ(som.bmu(x, hint), expected) << nodes << " nodes, dim " << dim << ", hint " << hint;
+        }
+      }
+    }
+  }
+}
+
 TEST(Som, online_training_lowers_quantisation_error) {
   const auto data = ring_data(2000, 11);
   std::mt19937_64 init_rng(1);

@@ -150,9 +150,11 @@ int BlobFinder::blobs(const Pose& pose, int camera, Blob* out) const {
 }
 
 void BlobFinder::perceive(const Pose& pose, float* out) const {
+  perceive(pose, std::cos(pose.heading_rad), std::sin(pose.heading_rad), out);
+}
+
+void BlobFinder::perceive(const Pose& pose, double ch, double sh, float* out) const {
   std::memset(out, 0, sizeof(float) * static_cast<std::size_t>(size_));
-  const double ch = std::cos(pose.heading_rad);
-  const double sh = std::sin(pose.heading_rad);
   for (std::size_t c = 0; c < cameras_.size(); ++c) {
     float* bins = out + static_cast<std::ptrdiff_t>(c) * bins_per_camera_;
     int used[kColourCount] = {0, 0, 0, 0};

@@ -43,6 +43,8 @@ class BlobFinder {
   int blobs(const Pose& pose, int camera, Blob* out) const;
   // Writes the perceptual vector (size() floats) into out; no allocation.
   void perceive(const Pose& pose, float* out) const;
+  // The same with the heading's std::cos and std::sin given (the world keeps them from the last move).
+  void perceive(const Pose& pose, double cos_h, double sin_h, float* out) const;
 
  private:
   struct PanelGeo {  // a panel as an interval along its wall

@@ -2,8 +2,10 @@
 #include "kinematics.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cassert>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 namespace wmaze::world {
@@ -27,6 +29,40 @@ Pose arc_end(const Pose& start, double speed_mps, double turn_rate_rps, double t
   const double r = speed_mps / turn_rate_rps;  // signed turning radius
   return {start.x_m + r * (std::sin(th1) - std::sin(start.heading_rad)),
           start.y_m - r * (std::cos(th1) - std::cos(start.heading_rad)), wrap_angle(th1)};
+}
+
+bool HeadingTrig::holds(double h) const noexcept {
+  return valid && std::bit_cast<std::uint64_t>(h) == std::bit_cast<std::uint64_t>(heading_rad);
+}
+
+void HeadingTrig::set(double h) noexcept {
+  heading_rad = h;
+  cos_h = std::cos(h);
+  sin_h = std::sin(h);
+  valid = true;
+}
+
+Pose arc_end(const Pose& start, const HeadingTrig& start_trig, double speed_mps, double turn_rate_rps, double t_s,
+             HeadingTrig& end_trig) {
+  assert(start_trig.holds(start.heading_rad));
+  // The expressions of arc_end, term for term, with its cosines and sines taken from the caches.
+  const double th1 = start.heading_rad + turn_rate_rps * t_s;
+  if (std::abs(turn_rate_rps) < kStraight_rps) {
+    return {start.x_m + speed_mps * t_s * start_trig.cos_h, start.y_m + speed_mps * t_s * start_trig.sin_h,
+            wrap_angle(th1)};
+  }
+  const double r = speed_mps / turn_rate_rps;  // signed turning radius
+  const double sin_1 = std::sin(th1);
+  const double cos_1 = std::cos(th1);
+  const Pose end{start.x_m + r * (sin_1 - start_trig.sin_h), start.y_m - r * (cos_1 - start_trig.cos_h),
+                 wrap_angle(th1)};
+  if (std::bit_cast<std::uint64_t>(end.heading_rad) == std::bit_cast<std::uint64_t>(th1)) {
+    end_trig.heading_rad = th1;
+    end_trig.cos_h = cos_1;
+    end_trig.sin_h = sin_1;
+    end_trig.valid = true;
+  }
+  return end;
 }
 
 double time_to_contact(const Scenario& scenario, const Pose& start, double speed_mps, double turn_rate_rps,

@@ -38,14 +38,16 @@ StepResult World::step(int action) {
   const double t = time_to_contact(scenario_, pose_, a.speed_mps, a.turn_rate_rps, scenario_.step_s,
                                    scenario_.robot_radius_m);
   r.collided = t < scenario_.step_s;
-  pose_ = arc_end(pose_, a.speed_mps, a.turn_rate_rps, t);
+  if (!trig_.holds(pose_.heading_rad)) trig_.set(pose_.heading_rad);
+  pose_ = arc_end(pose_, trig_, a.speed_mps, a.turn_rate_rps, t, trig_);
   r.goal = on_platform();
   if (!r.goal) r.obstacle = avoid(scenario_, pose_);
   return r;
 }
 
 void World::perceive(float* out) {
-  finder_.perceive(pose_, out);
+  if (!trig_.holds(pose_.heading_rad)) trig_.set(pose_.heading_rad);
+  finder_.perceive(pose_, trig_.cos_h, trig_.sin_h, out);
   if (scenario_.height_noise_px <= 0.0) return;
   const int n = finder_.size();
   for (int i = 0; i < n; ++i) {

@@ -6,6 +6,7 @@
 
 #include "blob_finder.hpp"
 #include "geometry.hpp"
+#include "kinematics.hpp"
 #include "rng.hpp"
 #include "scenario.hpp"
 
@@ -45,6 +46,7 @@ class World {
   BlobFinder finder_;
   Rng noise_;
   Pose pose_;
+  HeadingTrig trig_;  // cos and sin of a heading, usually pose_'s: shared by perceive and step
 };
 
 // A pose uniformly at random: position where the body fits (robot radius from every wall), any heading.

@@ -19,24 +19,28 @@ namespace {
 
 constexpr const char* kFormat = "wmaze-som-1";
 
-// Squared distances of x to every node. Blocks of 32 nodes stay in vector registers (GCC vector extensions; two
-// zmm with AVX-512, four ymm with AVX2, eight xmm on baseline x86-64: one version per ISA, the widest the CPU runs is
-// picked at load time) while the dimensions run past. Every lane sums (c - x)^2 over the dimensions in the order
+// Squared distances of x to every node. Blocks of 64 nodes stay in vector registers (GCC vector extensions; four
+// zmm with AVX-512, eight ymm with AVX2, sixteen xmm on baseline x86-64: one version per ISA, the widest the CPU runs
+// is picked at load time) while the dimensions run past. Every lane sums (c - x)^2 over the dimensions in the order
 // d = 0, 1, ..., dim - 1, and this file is compiled without FMA contraction, so every version gives each node the
 // float the plain scalar loop gives.
 //
 // With `prune` (partial distance search): the block holding `first_node` runs first, the others after it in index
 // order, and `bound` is the smallest distance finished so far. A partial sum of non-negative terms never decreases
 // (round-to-nearest addition is monotone), so once every lane of a block is above the bound, none of its nodes can be
-// the minimum or tie with it: the block stops there and its distances are written as +inf. The first index of the
-// minimum is then the same as over the exact distances. For a finite codebook (what load and train give) no distance
-// is NaN; an input with a NaN makes every distance NaN, every comparison false, and nothing is pruned.
+// the minimum or tie with it: the block stops there (its distances unwritten, its smallest +inf). The first index of
+// the minimum is then the same as over the exact distances. Before a block's full pass, the same sum over only the
+// dimensions where x is not 0 (a few: the panels in view) is a cheaper lower bound: a sum over a subset of the terms,
+// in the same order, never exceeds the full sum (induction on the dimensions, with the same monotonicity).
+// For a finite codebook (what load and train give) no distance is NaN; an input with a NaN makes every distance
+// NaN, every comparison false, and nothing is pruned.
 using Float16 = float __attribute__((vector_size(64)));
 using Float8 = float __attribute__((vector_size(32)));
 using Float4 = float __attribute__((vector_size(16)));
 
 constexpr int kBlock = 64;
 constexpr int kCheckEvery = 8;  // dimensions between two pruning tests
+constexpr int kMaxQuickDims = 256;  // inputs up to this size get the quick lower bound first
 
 __attribute__((always_inline)) inline float smallest_lane(const Float4& m4) noexcept {
   const float a = m4[0] < m4[2] ? m4[0] : m4[2];
@@ -54,6 +58,61 @@ __attribute__((always_inline)) inline float smallest_lane(const Float16& m16) no
   return smallest_lane(lo < hi ? lo : hi);
 }
 
+// One block's distances from `base` into out and its smallest one returned; with kPrune, +inf (out unwritten) as
+// soon as it is certain that no node of the block comes within `bound`: first by the lower bound over the
+// dimensions in `seen` (when given), then by the partial sums every kCheckEvery dimensions.
+template <class V, bool kPrune>
+__attribute__((always_inline)) inline float block_distances(const float* __restrict codebook, int nodes, int dim,
+                                                           const float* __restrict x, int base, float bound,
+                                                           const int* seen, int n_seen, float* __restrict out) noexcept {
+  constexpr int kLanes = static_cast<int>(sizeof(V) / sizeof(float));
+  constexpr int kVectors = kBlock / kLanes;
+  constexpr float kInf = std::numeric_limits<float>::infinity();
+  V acc[kVectors] = {};
+  if (kPrune && n_seen > 0) {
+    // The same terms over a subset of the dimensions, summed in the same order, never exceed the full sum (by the
+    // monotonicity above, each partial sum is at most the full sum's partial at the same dimension).
+    for (int i = 0; i < n_seen; ++i) {
+      const int d = seen[i];
+      const float* at = codebook + static_cast<std::ptrdiff_t>(d) * nodes + base;
+      for (int v = 0; v < kVectors; ++v) {
+        V diff;
+        std::memcpy(&diff, at + v * kLanes, sizeof diff);
+        diff -= x[d];
+        acc[v] += diff * diff;
+      }
+    }
+    V m = acc[0];
+    for (int v = 1; v < kVectors; ++v) m = acc[v] < m ? acc[v] : m;
+    if (smallest_lane(m) > bound) return kInf;
+    for (int v = 0; v < kVectors; ++v) acc[v] = V{};
+  }
+  const float* col = codebook + base;
+  for (int d0 = 0; d0 < dim; d0 += kCheckEvery) {
+    const int d1 = std::min(dim, d0 + kCheckEvery);
+    for (int d = d0; d < d1; ++d, col += nodes) {
+      const float xd = x[d];
+      for (int v = 0; v < kVectors; ++v) {
+        V diff;
+        std::memcpy(&diff, col + v * kLanes, sizeof diff);
+        diff -= xd;
+        acc[v] += diff * diff;
+      }
+    }
+    if (kPrune && d1 < dim) {
+      V m = acc[0];
+      for (int v = 1; v < kVectors; ++v) m = acc[v] < m ? acc[v] : m;
+      if (smallest_lane(m) > bound) return kInf;
+    }
+  }
+  V m = acc[0];
+  for (int v = 0; v < kVectors; ++v) {
+    std::memcpy(out + base + v * kLanes, &acc[v], sizeof acc[v]);
+    m = acc[v] < m ? acc[v] : m;
+  }
+  return smallest_lane(m);
+}
+
 // V: the ISA's native float vector; a block is kBlock / lanes of them. Writes the distances (a pruned block's are
 // left unwritten) and each block's smallest distance (+inf when pruned) to block_min; returns the smallest of all.
 template <class V>
@@ -62,48 +121,32 @@ __attribute__((always_inline)) inline float distances_kernel(const float* __rest
                                                             float* __restrict out,
                                                             float* __restrict block_min) noexcept {
   constexpr int kLanes = static_cast<int>(sizeof(V) / sizeof(float));
-  constexpr int kVectors = kBlock / kLanes;
   const int blocks = nodes / kBlock;
   const int first = first_node >= 0 && first_node < blocks * kBlock ? first_node / kBlock : 0;
   float bound = std::numeric_limits<float>::infinity();
-  for (int k = 0; k < blocks; ++k) {
-    const int block = k == 0 ? first : (k <= first ? k - 1 : k);  // the first block, then the rest in index order
-    const int base = block * kBlock;
-    const float* col = codebook + base;
-    V acc[kVectors] = {};
-    bool pruned = false;
-    for (int d0 = 0; d0 < dim; d0 += kCheckEvery) {
-      const int d1 = std::min(dim, d0 + kCheckEvery);
-      for (int d = d0; d < d1; ++d, col += nodes) {
-        const float xd = x[d];
-        for (int v = 0; v < kVectors; ++v) {
-          V diff;
-          std::memcpy(&diff, col + v * kLanes, sizeof diff);
-          diff -= xd;
-          acc[v] += diff * diff;
-        }
+  if (blocks > 0) {
+    // The first block in full: nothing to compare with yet.
+    bound = block_distances<V, false>(codebook, nodes, dim, x, first * kBlock, bound, nullptr, 0, out);
+    block_min[first] = bound;
+  }
+  if (blocks > 1) {
+    // The dimensions where x is not 0 (where a panel is seen: a few), for the quick lower bound, when they are few.
+    int seen[kMaxQuickDims];
+    int n_seen = 0;
+    if (prune && dim <= kMaxQuickDims) {
+      for (int d = 0; d < dim; ++d) {
+        if (x[d] != 0.0F) seen[n_seen++] = d;  // a NaN is kept: its sums are NaN and never prune
       }
-      if (prune && d1 < dim) {
-        V m = acc[0];
-        for (int v = 1; v < kVectors; ++v) m = acc[v] < m ? acc[v] : m;
-        if (smallest_lane(m) > bound) {
-          pruned = true;
-          break;
-        }
-      }
+      if (2 * n_seen > dim) n_seen = 0;
     }
-    if (pruned) {
-      block_min[block] = std::numeric_limits<float>::infinity();
-      continue;
+    for (int block = 0; block < blocks; ++block) {  // the others in index order
+      if (block == first) continue;
+      const float smallest =
+          prune ? block_distances<V, true>(codebook, nodes, dim, x, block * kBlock, bound, seen, n_seen, out)
+                : block_distances<V, false>(codebook, nodes, dim, x, block * kBlock, bound, nullptr, 0, out);
+      block_min[block] = smallest;
+      bound = smallest < bound ? smallest : bound;
     }
-    V m = acc[0];
-    for (int v = 0; v < kVectors; ++v) {
-      std::memcpy(out + base + v * kLanes, &acc[v], sizeof acc[v]);
-      m = acc[v] < m ? acc[v] : m;
-    }
-    const float smallest = smallest_lane(m);
-    block_min[block] = smallest;
-    bound = smallest < bound ? smallest : bound;
   }
   int base = blocks * kBlock;
   for (; base + kLanes <= nodes; base += kLanes) {

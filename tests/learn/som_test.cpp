@@ -119,8 +119,10 @@ TEST(Som, bmu_with_any_hint_is_the_sequential_float_minimum_ties_included) {
         if (t % 5 == 0) {
           x = cb.row(static_cast<Eigen::Index>(uniform_index(gen, static_cast<std::uint64_t>(nodes)))).transpose();
         } else {
+          // A bin holds a panel with probability 1/2 or 1/4 (few seen dimensions: the quick lower bound runs).
+          const std::uint64_t one_in = t % 2 == 0 ? 2 : 4;
           for (int k = 0; k < dim; ++k) {
-            x[k] = uniform_index(gen, 2) == 0 ? 0.0F : static_cast<float>(uniform_index(gen, 121));
+            x[k] = uniform_index(gen, one_in) == 0 ? static_cast<float>(uniform_index(gen, 121)) : 0.0F;
           }
         }
         const int expected = sequential_bmu(som, x);

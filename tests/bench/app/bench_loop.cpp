@@ -51,7 +51,7 @@ void loop(benchmark::State& state) {
   state.counters["steps_per_s"] = benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
   state.counters["moves_per_episode"] = static_cast<double>(steps) / static_cast<double>(state.iterations());
 }
-BENCHMARK(loop)->Arg(8)->Arg(20)->Arg(4)->Unit(benchmark::kMicrosecond);
+BENCHMARK(loop)->Arg(4)->Arg(8)->Arg(12)->Arg(20)->Arg(32)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

@@ -145,8 +145,14 @@ void NsRunner::write(const std::filesystem::path& folder, const NsResult& r) {
   extra["experiment"] = {{"slug", r.spec.slug}, {"label", r.spec.label}};
   experiment::write_run_folder(dir, r.config, r.result, extra);
   nlohmann::json phases = nlohmann::json::array();
-  std::map<const Baseline*, std::vector<int>> offsets;
-  for (const NsPhase& p : r.phases) offsets[p.baseline].push_back(p.first_episode);
+  // The baselines numbered in the order of the phases that first use them (not by address: the same seed must name
+  // the same folders in every build and run).
+  std::vector<std::pair<const Baseline*, std::vector<int>>> offsets;
+  for (const NsPhase& p : r.phases) {
+    auto it = std::find_if(offsets.begin(), offsets.end(), [&](const auto& e) { return e.first == p.baseline; });
+    if (it == offsets.end()) it = offsets.insert(offsets.end(), {p.baseline, {}});
+    it->second.push_back(p.first_episode);
+  }
   int k = 0;
   std::map<const Baseline*, std::string> names;
   for (const auto& [b, offs] : offsets) {

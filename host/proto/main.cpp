@@ -7,16 +7,22 @@
 #include <CLI/CLI.hpp>
 #include <cctype>
 #include <cerrno>
+#include <csignal>
 #include <cstring>
 #include <iostream>
+#include <fstream>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "capture.hpp"
 #include "cli/number_options.hpp"
+#include "conform.hpp"
 #include "encode.hpp"
+#include "io/serial_port.hpp"
 #include "packet_json.hpp"
+#include "sniff.hpp"
 #include "wmaze/protocol/protocol.hpp"
 
 namespace {
@@ -142,11 +148,62 @@ std::string hex_out(const std::vector<std::uint8_t>& bytes, bool spaced) {
   return out;
 }
 
+bool ask_to_move(const std::string& target) {
+  if (!::isatty(STDIN_FILENO)) return false;
+  std::cerr << "wmaze-proto conform: the moving checks drive the robot on " << target
+            << " (about 0.3 m forward, turns in place, up to 0.2 m/s; the watchdog check lets it run 2 s without "
+               "commands).\nClear 1 m around it and keep the e-stop at hand. Run them? [y/N] "
+            << std::flush;
+  std::string answer;
+  std::getline(std::cin, answer);
+  return answer == "y" || answer == "Y" || answer == "yes";
+}
+
+int run_conform(wmaze::proto::ConformOptions o, bool json, bool yes, bool ir, bool arcos, const std::string& trace_path) {
+  if (!wmaze::io::is_tcp_endpoint(o.target) && !wmaze::io::is_supported_baud(o.baud))
+    throw UsageError("conform --baud: " + wmaze::io::unsupported_baud(std::to_string(o.baud)));
+  o.suite = ir ? wmaze::proto::Suite::kIr : arcos ? wmaze::proto::Suite::kArcos : wmaze::proto::Suite::kAuto;
+  if (!o.safe && !yes) {
+    // Asked when the suite gets there: only a Pioneer that answered and opened is ever asked about.
+    const bool terminal = ::isatty(STDIN_FILENO) != 0;
+    o.declined = terminal ? "moving checks declined on the terminal"
+                          : "moving checks need --yes (no terminal to confirm them on)";
+    o.confirm_motion = [terminal, target = o.target] {
+      if (!terminal) {
+        std::cerr << "wmaze-proto conform: no terminal to confirm the moving checks on: skipped (give --yes to run "
+                     "them, or --safe)\n";
+        return false;
+      }
+      return ask_to_move(target);
+    };
+  }
+  std::unique_ptr<std::ofstream> trace;
+  if (!trace_path.empty()) {
+    trace = std::make_unique<std::ofstream>(trace_path);
+    if (!*trace) throw UsageError("conform --trace " + trace_path + ": cannot write: " + std::strerror(errno));
+    o.trace = [&trace](const Json& j) { *trace << j.dump() << '\n'; };
+  }
+  if (!json) {
+    std::cout << "wmaze-proto conform " << o.target << (o.safe ? " (--safe)" : "") << "\n" << std::flush;
+    o.on_result = [](const wmaze::proto::CheckResult& c) { std::cout << wmaze::proto::format_check(c) << std::flush; };
+  }
+  const wmaze::proto::ConformReport report = wmaze::proto::run_conformance(o);
+  if (json) {
+    std::cout << wmaze::proto::report_json(report).dump(2) << '\n';
+  } else {
+    if (!report.name.empty())
+      std::cout << "identity: " << report.name << ", " << report.robot_class << ", " << report.subclass << "\n";
+    std::cout << wmaze::proto::format_summary(report);
+  }
+  return report.failed() ? 1 : 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"wmaze-proto - read and write the ARCOS framed serial protocol (Pioneer and IR board links)"};
   app.require_subcommand(1, 1);
+  app.set_version_flag("--version", std::string("wmaze-proto ") + WMAZE_VERSION);
 
   // decode
   auto* decode = app.add_subcommand(
@@ -203,6 +260,50 @@ int main(int argc, char** argv) {
   layout->add_option("name", layout_name, "SIP, CONFIG, SYNC2, ENCODER, SIMSTAT, IRSTATUS, IRPLATFORM, IRCONFIG")
       ->required();
 
+  // conform
+  auto* conform = app.add_subcommand(
+      "conform", "Run the ARCOS server conformance suite (or the IR board's) against a target and report PASS, FAIL or "
+                 "DEVIATES per check, then a summary (docs/conformance.md). Exit code 0: no check failed; 1: a check "
+                 "failed; 2: bad usage or the target cannot be opened.");
+  wmaze::proto::ConformOptions conform_options;
+  bool conform_json = false, conform_yes = false, conform_ir = false, conform_arcos = false;
+  std::string conform_trace;
+  conform->add_option("target", conform_options.target, "Serial device (/dev/ttyUSB0), pty path, or tcp:HOST:PORT (MobileSim: tcp:localhost:8101)")
+      ->required();
+  conform->add_option("--baud", conform_options.baud, "Baud rate of a serial device")->capture_default_str();
+  conform->add_flag("--safe", conform_options.safe,
+                    "Send only commands that do not move the robot (first contact with real hardware)");
+  conform->add_flag("--yes", conform_yes, "Run the moving checks without asking on the terminal");
+  auto* ir_flag = conform->add_flag("--ir", conform_ir, "Run the IR board suite (default: chosen by the SYNC2 class, IRBoard)");
+  conform->add_flag("--arcos", conform_arcos, "Run the ARCOS suite whatever the SYNC2 class says")->excludes(ir_flag);
+  conform->add_option("--time-scale", conform_options.time_scale,
+                      "The target's clock runs this many times real time (wmaze-sim --speed N); timing checks scale by it")
+      ->check(wmaze::cli::range(0.1, 100.0))
+      ->capture_default_str();
+  conform->add_option("--repeats", conform_options.repeats, "Measurement windows a timing check may use before it fails")
+      ->check(wmaze::cli::range(1, 10))
+      ->capture_default_str();
+  conform->add_flag("--json", conform_json, "Print the report as one JSON object instead of text");
+  conform->add_option("--trace", conform_trace, "Write every byte both ways to this file as JSON lines (as sniff prints them)");
+
+  // sniff
+  auto* sniff = app.add_subcommand(
+      "sniff", "Sit between a client and a device: make a pty for the client (--link), open the device (serial, pty "
+               "or tcp:HOST:PORT), forward bytes unchanged both ways and print every frame and rejected span of both "
+               "directions as JSON lines with a time stamp (t, seconds) and a direction (dir). Stops on SIGINT/SIGTERM.");
+  wmaze::proto::SniffOptions sniff_options;
+  sniff->add_option("device", sniff_options.device, "The device the client would open: serial device, pty path or tcp:HOST:PORT")
+      ->required();
+  sniff->add_option("--link", sniff_options.link, "Path of the symlink to the new pty the client opens instead")->required();
+  sniff->add_option("--baud", sniff_options.baud, "Baud rate of a serial device")->capture_default_str();
+  sniff->add_option("--gap-ms", sniff_options.gap_ms, "A silence this long inside a frame reports it truncated (0: never)")
+      ->check(wmaze::cli::range(0, 3600000))
+      ->capture_default_str();
+  sniff->add_option("--max-events", sniff_options.max_events, "Stop after this many frames+spans (0: no limit)");
+  sniff->add_option("--duration", sniff_options.duration_s, "Stop after this many seconds (0: no limit)")
+      ->check(wmaze::cli::range(0.0, 1e6));
+  sniff->add_flag("--summary", sniff_options.summary, "Finish with a {\"summary\":...} line of both decoders' counters");
+
   wmaze::cli::check_numbers(app);
   try {
     app.parse(argc, argv);
@@ -216,6 +317,11 @@ int main(int argc, char** argv) {
   }
 
   try {
+    if (*conform) return run_conform(conform_options, conform_json, conform_yes, conform_ir, conform_arcos, conform_trace);
+    if (*sniff) {
+      std::signal(SIGPIPE, SIG_IGN);
+      return wmaze::proto::run_sniff(sniff_options, [](const Json& j) { std::cout << j.dump() << std::endl; });
+    }
     if (*commands) {
       for (const auto& info : wmaze::protocol::command_table()) {
         Json j;
@@ -257,6 +363,9 @@ int main(int argc, char** argv) {
     }
     if (summary) std::cout << summary_json(decoder.counters()).dump() << '\n';
     return 0;
+  } catch (const wmaze::io::IoError& e) {
+    std::cerr << "wmaze-proto: " << e.what() << '\n';
+    return kUsageExit;
   } catch (const UsageError& e) {
     std::cerr << "wmaze-proto: " << e.what() << '\n';
     return kUsageExit;

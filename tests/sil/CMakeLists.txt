@@ -99,3 +99,29 @@ if(TARGET wmaze-sim AND TARGET wmaze_app)
   add_test(NAME sil_fault_test COMMAND sil_fault_test)
   set_tests_properties(sil_fault_test PROPERTIES TIMEOUT 900)
 endif()
+
+# wmaze-proto conform and sniff: against wmaze-sim (both backends), and against a test double of a Pioneer that
+# breaks one ARCOS rule per run (wmaze_broken_arcos).
+if(TARGET wmaze-sim AND TARGET wmaze_app AND TARGET wmaze-proto AND TARGET wmaze_sim_devices)
+  add_executable(wmaze_broken_arcos broken_arcos_server.cpp)
+  target_link_libraries(wmaze_broken_arcos PRIVATE wmaze_sim_devices wmaze::firmware_host CLI11::CLI11)
+  wmaze_warnings(wmaze_broken_arcos)
+
+  add_executable(sil_conform_test conform_test.cpp sim_test_main.cpp)
+  target_link_libraries(sil_conform_test PRIVATE wmaze_app GTest::gtest)
+  target_compile_definitions(sil_conform_test PRIVATE
+    WMAZE_SIM_PROGRAM="$<TARGET_FILE:wmaze-sim>"
+    WMAZE_PROTO_PROGRAM="$<TARGET_FILE:wmaze-proto>"
+    WMAZE_BROKEN_ARCOS_PROGRAM="$<TARGET_FILE:wmaze_broken_arcos>")
+  add_dependencies(sil_conform_test wmaze-sim wmaze-proto wmaze_broken_arcos)
+  wmaze_warnings(sil_conform_test)
+  add_test(NAME sil_conform_test COMMAND sil_conform_test --gtest_filter=-ConformSimQemu.*)
+  set_tests_properties(sil_conform_test PROPERTIES TIMEOUT 600 LABELS input)
+  wmaze_input_test(sil_conform_test)
+  # As sil_sim_qemu_test: alone, since QEMU and the client share the two cores and the checks are timed.
+  add_test(NAME sil_conform_qemu_test COMMAND sil_conform_test --gtest_filter=ConformSimQemu.*)
+  set_tests_properties(sil_conform_qemu_test PROPERTIES TIMEOUT 300 RUN_SERIAL ON)
+  if(TARGET wmaze_cross_lm3s6965)
+    add_dependencies(sil_conform_test wmaze_cross_lm3s6965)
+  endif()
+endif()

@@ -182,10 +182,12 @@ TEST(ConformSim, safe_mode_skips_every_moving_check_and_leaves_the_robot_where_i
   EXPECT_EQ(true_pose(sim.pioneer()), before);
 }
 
-// Processor in the loop: the cross-compiled image under QEMU (--speed 1 only).
+// Processor in the loop: the cross-compiled image under QEMU (--speed 1 only). Its board clock runs at 0.85-0.93x of
+// real time there (QEMU's own work between the guest's ticks is not counted, docs/sil.md "Time with QEMU"): a SIP
+// every ~110-117 ms of wall time. That is the target's time scale, so the suite is told it.
 TEST(ConformSimQemu, the_qemu_pioneer_passes_every_check_but_todays_known_faults) {
   app::SimProcess sim(WMAZE_SIM_PROGRAM, {"--speed", "1", "--firmware", "qemu:lm3s6965"});
-  const Conform c = run_conform(sim.pioneer() + " --yes --json");
+  const Conform c = run_conform(sim.pioneer() + " --yes --json --time-scale 0.9");
   expect_statuses(c, kSimPioneerToday, kArcosChecks);
 }
 

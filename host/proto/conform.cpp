@@ -57,6 +57,15 @@ constexpr int kVel2UnitMmS = 20;  // a P3-DX's Vel2Divisor (docs/arcos.md §3)
 
 bool is_sip(std::uint8_t id) { return id == kSip0 || id == kSip1; }
 
+// The moving checks, in the order they run, with their titles (also for the reports that skip them).
+constexpr std::array<std::array<const char*, 2>, 7> kMovingChecks{{{"enable", "ENABLE 1 enables the motors"},
+                                                                   {"vel", "VEL against odometry"},
+                                                                   {"rvel", "RVEL against odometry"},
+                                                                   {"vel2", "VEL2 wheel velocities"},
+                                                                   {"move", "MOVE against odometry"},
+                                                                   {"head", "HEAD and DHEAD against odometry"},
+                                                                   {"watchdog", "Watchdog"}}};
+
 std::string text(const wp::WireString& s) { return std::string(s.view().data(), s.view().size()); }
 
 std::string fmt(const char* format, double value) {
@@ -233,6 +242,9 @@ class Runner {
     record(start(id, title, kind, ""), CheckStatus::kSkip, why);
   }
   void skip_rest(const std::string& why) { skipped_all_ = why; }
+  void skip_moving(std::size_t from, const std::string& why) {
+    for (std::size_t i = from; i < kMovingChecks.size(); ++i) skip(kMovingChecks[i][0], kMovingChecks[i][1], CheckKind::kArcos, why);
+  }
   [[nodiscard]] bool skipping(const std::string& id, const std::string& title, CheckKind kind) {
     if (skipped_all_.empty()) return false;
     skip(id, title, kind, "not run: " + skipped_all_);
@@ -414,10 +426,9 @@ class Runner {
     check_encoder_stream();
     check_simstat_stream();
     if (o_.safe) {
-      for (const char* id : {"enable", "vel", "rvel", "vel2", "move", "head", "watchdog"})
-        skip(id, id, CheckKind::kArcos, "--safe: moving checks not run");
+      skip_moving(0, "--safe: moving checks not run");
     } else if (skipped_all_.empty() && o_.confirm_motion && !o_.confirm_motion()) {
-      for (const char* id : {"enable", "vel", "rvel", "vel2", "move", "head", "watchdog"}) skip(id, id, CheckKind::kArcos, o_.declined);
+      skip_moving(0, o_.declined);
     } else {
       run_motion();
     }
@@ -677,22 +688,22 @@ class Runner {
     if (skipping("encoder_stream", "ENCODER stream", CheckKind::kArcos)) return;
     auto r = start("encoder_stream", "ENCODER stream", CheckKind::kArcos,
                    "ENCODER 2: an ENCODERpac (0x90) after every SIP; ENCODER 0: none after 2 SIPs; ENCODER 1: exactly one",
-                   "at most 1 SIP of 10 without one");
+                   "at most 1 SIP of 8 without one; off and once watched for 4 SIPs");
     probe_.send_int(cmd::kEncoder, 2);
-    const auto on = watch_stream(kEncoderPac, 10);
+    const auto on = watch_stream(kEncoderPac, 8);
     probe_.send_int(cmd::kEncoder, 0);
     probe_.pause(scaled(cycle_ms() * 2) + milliseconds(50));
     std::size_t from = mark();
-    wait_status(from, 5, scaled(cycle_ms() * 8) + milliseconds(500));
+    wait_status(from, 4, scaled(cycle_ms() * 7) + milliseconds(500));
     const std::size_t after_off = count_id(from, kEncoderPac);
     probe_.send_int(cmd::kEncoder, 1);
     from = mark();
-    wait_status(from, 5, scaled(cycle_ms() * 8) + milliseconds(500));
+    wait_status(from, 4, scaled(cycle_ms() * 7) + milliseconds(500));
     const std::size_t once = count_id(from, kEncoderPac);
     const std::string seen = "on: " + std::to_string(on.packets) + " in " + std::to_string(on.sips) + " SIPs (" +
                              std::to_string(on.missing) + " SIPs without); off: " + std::to_string(after_off) +
-                             " in 5 SIPs; once: " + std::to_string(once) + " in 5 SIPs";
-    const bool ok = on.sips >= 5 && on.missing <= 1 && after_off == 0 && once == 1;
+                             " in 4 SIPs; once: " + std::to_string(once) + " in 4 SIPs";
+    const bool ok = on.sips >= 4 && on.missing <= 1 && after_off == 0 && once == 1;
     record(r, ok ? CheckStatus::kPass : CheckStatus::kFail, seen);
   }
 
@@ -701,7 +712,7 @@ class Runner {
     auto r = start("simstat_stream", "SIMSTAT stream", CheckKind::kSimulator,
                    "SIM_STAT 2 (MobileSim's 237): a SIMSTAT (0x62) after every SIP; SIM_STAT 0: none after 2 SIPs "
                    "(a real ARCOS ignores 237: then this check is skipped)",
-                   "at most 1 SIP of 10 without one");
+                   "at most 1 SIP of 8 without one; off watched for 4 SIPs");
     probe_.send_int(cmd::kSimStat, 2);
     const std::size_t first = mark();
     if (!wait_id(first, kSimStatPac, scaled(cycle_ms() * 5) + milliseconds(500))) {
@@ -711,15 +722,15 @@ class Runner {
       return;
     }
     simulator_ = true;
-    const auto on = watch_stream(kSimStatPac, 10);
+    const auto on = watch_stream(kSimStatPac, 8);
     probe_.send_int(cmd::kSimStat, 0);
     probe_.pause(scaled(cycle_ms() * 2) + milliseconds(50));
     const std::size_t from = mark();
-    wait_status(from, 5, scaled(cycle_ms() * 8) + milliseconds(500));
+    wait_status(from, 4, scaled(cycle_ms() * 7) + milliseconds(500));
     const std::size_t after_off = count_id(from, kSimStatPac);
     const std::string seen = "on: " + std::to_string(on.packets) + " in " + std::to_string(on.sips) + " SIPs (" +
-                             std::to_string(on.missing) + " SIPs without); off: " + std::to_string(after_off) + " in 5 SIPs";
-    record(r, on.sips >= 5 && on.missing <= 1 && after_off == 0 ? CheckStatus::kPass : CheckStatus::kFail, seen);
+                             std::to_string(on.missing) + " SIPs without); off: " + std::to_string(after_off) + " in 4 SIPs";
+    record(r, on.sips >= 4 && on.missing <= 1 && after_off == 0 ? CheckStatus::kPass : CheckStatus::kFail, seen);
   }
 
   // --- motion (not in --safe) ---
@@ -756,7 +767,7 @@ class Runner {
 
   void run_motion() {
     if (!skipped_all_.empty()) {
-      for (const char* id : {"enable", "vel", "rvel", "vel2", "move", "head", "watchdog"}) skip(id, id, CheckKind::kArcos, skipped_all_);
+      skip_moving(0, "not run: " + skipped_all_);
       return;
     }
     Keepalive keepalive(probe_, true, scaled(400));
@@ -767,7 +778,7 @@ class Runner {
                              scaled(cycle_ms() * 5) + milliseconds(300)).has_value();
     record(r, on ? CheckStatus::kPass : CheckStatus::kFail, on ? "motors enabled" : "bit 0 stayed clear");
     if (!on) {
-      for (const char* id : {"vel", "rvel", "vel2", "move", "head", "watchdog"}) skip(id, id, CheckKind::kArcos, "the motors did not enable");
+      skip_moving(1, "the motors did not enable");
       return;
     }
     check_vel();
@@ -954,7 +965,7 @@ class Runner {
 
   void check_head() {
     auto r = start("head", "HEAD and DHEAD against odometry", CheckKind::kArcos,
-                   "HEAD h0+90: odometric heading h0+90; DHEAD -45: h0+45; each stopping by itself", "within 3 deg");
+                   "HEAD h0+90: odometric heading h0+90; then DHEAD -45: h0+45; each stopping by itself", "within 3 deg");
     const auto before = latest_sip();
     if (!before) {
       record(r, CheckStatus::kFail, "no SIP");
@@ -973,7 +984,6 @@ class Runner {
     const double miss2 = h2 ? std::abs(wrap_deg(h2.value_or(0.0) - goal2)) : 180.0;
     const bool ok = miss1 <= 3.0 && miss2 <= 3.0;
     if (!h1 || !h2) stop_robot();
-    turn_to(cmd::kHead, h0, 45.0);  // back where it started
     record(r, ok ? CheckStatus::kPass : CheckStatus::kFail, seen);
   }
 

@@ -3,7 +3,10 @@
 // our own client and wmaze-sim.
 #include <gtest/gtest.h>
 
+#include <arpa/inet.h>
 #include <fcntl.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
 #include <signal.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
@@ -172,10 +175,25 @@ std::array<std::int64_t, 3> true_pose(const std::string& pioneer) {
   return {stat->true_x, stat->true_y, stat->true_th};
 }
 
-TEST(ConformSim, safe_mode_skips_every_moving_check_and_leaves_the_robot_where_it_was) {
-  app::SimProcess sim(WMAZE_SIM_PROGRAM, {"--speed", "2", "--firmware", "host"});
+// A free loopback port: bind to 0, read it back, release it.
+int free_port() {
+  const int probe = ::socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  EXPECT_EQ(::bind(probe, reinterpret_cast<sockaddr*>(&a), sizeof a), 0);
+  socklen_t len = sizeof a;
+  ::getsockname(probe, reinterpret_cast<sockaddr*>(&a), &len);
+  ::close(probe);
+  return ntohs(a.sin_port);
+}
+
+// Over TCP, as against MobileSim; the pose is read back through the pty.
+TEST(ConformSim, safe_mode_over_tcp_skips_every_moving_check_and_leaves_the_robot_where_it_was) {
+  const int port = free_port();
+  app::SimProcess sim(WMAZE_SIM_PROGRAM, {"--speed", "2", "--firmware", "host", "--tcp", std::to_string(port)});
   const auto before = true_pose(sim.pioneer());
-  const Conform c = run_conform(sim.pioneer() + " --safe --json --time-scale 2");
+  const Conform c = run_conform("tcp:127.0.0.1:" + std::to_string(port) + " --safe --json --time-scale 2");
   Statuses expected = kSimPioneerToday;
   for (const char* id : {"enable", "vel", "rvel", "vel2", "move", "head", "watchdog"}) expected[id] = "SKIP";
   expect_statuses(c, expected, kArcosChecks);

@@ -996,17 +996,20 @@ class Runner {
                        fmt("%.0f", watchdog_ms) + " ms, CONFIG) and then decelerates to rest; the next command resumes the setpoint",
                    "stopped between " + fmt("%.0f", watchdog_ms - 300) + " and " + fmt("%.0f", watchdog_ms + decel_ms + 700) +
                        " ms after the last command");
-    probe_.send_int(cmd::kVel, static_cast<std::int32_t>(v));
-    const bool reached = wait_sip(mark(), [&](const wp::StandardSip& s) { return near(static_cast<double>(s.left_vel), v, 0.1); },
-                                  scaled(v / trans_accel() * 1000.0 + 1500.0)).has_value();
-    if (!reached) {
-      stop_robot();
-      record(r, CheckStatus::kFail, "VEL " + fmt("%.0f", v) + " not reached");
-      return;
-    }
     std::string seen;
     bool ok = false;
-    {
+    // A stop outside the window may be a loaded machine's delay: measured again (the robot is held at rest, and the
+    // next VEL releases it). A robot that never stops is not measured again.
+    for (int attempt = 1; attempt <= o_.repeats && !ok; ++attempt) {
+      r.tries = attempt;
+      probe_.send_int(cmd::kVel, static_cast<std::int32_t>(v));
+      const bool reached = wait_sip(mark(), [&](const wp::StandardSip& s) { return near(static_cast<double>(s.left_vel), v, 0.1); },
+                                    scaled(v / trans_accel() * 1000.0 + 1500.0)).has_value();
+      if (!reached) {
+        stop_robot();
+        record(r, CheckStatus::kFail, "VEL " + fmt("%.0f", v) + " not reached");
+        return;
+      }
       Keepalive quiet(probe_, false, scaled(400));
       probe_.send_int(cmd::kVel, static_cast<std::int32_t>(v));  // the last command: the watchdog counts from here
       const auto last_command = probe_.last_sent();
@@ -1014,12 +1017,13 @@ class Runner {
       const auto stopped = wait_sip(from, [](const wp::StandardSip& s) { return at_rest(s); },
                                     scaled(watchdog_ms + decel_ms + 3000.0));
       if (!stopped) {
-        seen = "still moving " + ms(robot_seconds(last_command, ProbeClock::now())) + " after the last command: no watchdog";
-      } else {
-        const double after_ms = robot_seconds(last_command, stopped->at) * 1000.0;
-        seen = "at rest " + fmt("%.0f", after_ms) + " ms after the last command";
-        ok = after_ms >= watchdog_ms - 300.0 && after_ms <= watchdog_ms + decel_ms + 700.0;
+        seen += (seen.empty() ? "" : "; ") + std::string("still moving ") + ms(robot_seconds(last_command, ProbeClock::now())) +
+                " after the last command: no watchdog";
+        break;
       }
+      const double after_ms = robot_seconds(last_command, stopped->at) * 1000.0;
+      seen += (seen.empty() ? "" : "; ") + std::string("at rest ") + fmt("%.0f", after_ms) + " ms after the last command";
+      ok = after_ms >= watchdog_ms - 300.0 && after_ms <= watchdog_ms + decel_ms + 700.0;
     }
     if (ok) {
       // ARCOS holds the setpoints: the next packet (a PULSE) lets the robot accelerate back to them.

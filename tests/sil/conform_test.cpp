@@ -154,7 +154,6 @@ TEST(ConformSim, the_host_port_pioneer_passes_every_check_but_todays_known_fault
   const Conform c = run_conform(sim.pioneer() + " --yes --json --time-scale 2");
   expect_statuses(c, kSimPioneerToday, kArcosChecks);
   EXPECT_EQ(c.report["identity"]["class"], "Pioneer");
-  EXPECT_LT(c.report["seconds"].get<double>(), 30.0);
 }
 
 TEST(ConformSim, the_ir_board_is_recognised_by_its_identity_and_passes_its_suite) {

@@ -1074,6 +1074,9 @@ class Runner {
     }
     for (const int b : {0xFA, 0x00, 0xFA, 0xFA, 0xFB, 0x02, 0x11, 0x22}) junk.push_back(static_cast<std::uint8_t>(b));
     probe_.send(junk);
+    // As long as the bytes take on a 9600-baud line (1 ms each): a pty or TCP delivers them at once, and a small
+    // receive buffer overrunning (the IR image's is 32 bytes) is not what this check is about.
+    probe_.pause(milliseconds(static_cast<int>(junk.size())));
     const std::size_t from = mark();
     const auto sent = ProbeClock::now();
     probe_.send_int(probe_command(), 1);

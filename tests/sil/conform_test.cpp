@@ -210,7 +210,7 @@ TEST(ConformSimQemu, the_qemu_pioneer_passes_every_check_but_todays_known_faults
 
 TEST(ConformSimQemu, the_qemu_ir_board_passes_its_suite) {
   app::SimProcess sim(WMAZE_SIM_PROGRAM, {"--speed", "1", "--firmware", "qemu:lm3s6965"});
-  const Conform c = run_conform(sim.ir() + " --json");
+  const Conform c = run_conform(sim.ir() + " --json --time-scale 0.9");  // the same QEMU clock as the Pioneer's
   expect_statuses(c, kSimIrToday, kIrChecks);
 }
 

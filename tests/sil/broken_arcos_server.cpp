@@ -33,6 +33,7 @@ enum class Break {
   kNone,
   kSipPeriod,           // only every other SIP goes out (200 ms; CONFIG still says 100)
   kConfigOversized,     // CONFIG padded to a byte count of 228 (> 204: every receiver drops it)
+  kConfigLikeP3dx,      // CONFIG padded to a byte count of 137, as a real P3DX-SH sends it (not a fault: a deviation)
   kNoWatchdog,          // a PULSE injected every 500 ms keeps the watchdog fed
   kStaleStream,         // an ENCODER stream left on survives CLOSE and the next OPEN
   kNoResync,            // garbage makes the receiver deaf for 1.5 s
@@ -63,10 +64,12 @@ class DoubleUart final : public hal::Uart {
     if (frame.size() >= 4 && (frame[3] == wp::packet::kSipStopped || frame[3] == wp::packet::kSipMoving) &&
         rule_ == Break::kSipPeriod && (sips_++ % 2) == 1)
       return frame.size();
-    if (frame.size() >= 4 && frame[3] == wp::packet::kConfig && rule_ == Break::kConfigOversized) {
+    if (frame.size() >= 4 && frame[3] == wp::packet::kConfig &&
+        (rule_ == Break::kConfigOversized || rule_ == Break::kConfigLikeP3dx)) {
+      const std::uint8_t count = rule_ == Break::kConfigOversized ? 228 : 137;
       std::vector<std::uint8_t> big(frame.begin(), frame.end() - 2);
-      big.resize(3 + 226, 0);  // ID + 225 payload bytes + checksum: count 228
-      big[2] = 228;
+      big.resize(3u + count - 2u, 0);  // FA FB count, then ID + payload; the checksum follows
+      big[2] = count;
       const std::uint16_t sum = wp::checksum(std::span<const std::uint8_t>(big.data() + 3, big.size() - 3));
       big.push_back(static_cast<std::uint8_t>(sum >> 8));
       big.push_back(static_cast<std::uint8_t>(sum & 0xFF));
@@ -180,6 +183,7 @@ int main(int argc, char** argv) {
   const std::map<std::string, Break> rules{{"none", Break::kNone},
                                            {"sip-period", Break::kSipPeriod},
                                            {"config-oversized", Break::kConfigOversized},
+                                           {"config-like-p3dx", Break::kConfigLikeP3dx},
                                            {"no-watchdog", Break::kNoWatchdog},
                                            {"stale-stream", Break::kStaleStream},
                                            {"no-resync", Break::kNoResync},

@@ -219,6 +219,7 @@ TEST(ConformSimQemu, the_qemu_ir_board_passes_its_suite) {
 struct Variant {
   const char* rule;
   const char* failing_check;  // nullptr: none
+  const char* status = "FAIL";  // what that check reports
 };
 
 class ConformBroken : public ::testing::TestWithParam<Variant> {};
@@ -233,7 +234,7 @@ TEST_P(ConformBroken, each_broken_rule_fails_exactly_its_check) {
   const Conform c = run_conform(link.string() + " --yes --json --time-scale 2");
   // The double has no simulator hook: the SIMSTAT checks are skipped; an oversized CONFIG leaves no fields to read.
   Statuses expected{{"simstat_stream", "SKIP"}, {"reconnect_simstat_stream", "SKIP"}};
-  if (v.failing_check != nullptr) expected[v.failing_check] = "FAIL";
+  if (v.failing_check != nullptr) expected[v.failing_check] = v.status;
   if (std::string(v.rule) == "config-oversized") expected["config_fields"] = "SKIP";
   expect_statuses(c, expected, kArcosChecks);
   server.stop();
@@ -244,7 +245,8 @@ TEST_P(ConformBroken, each_broken_rule_fails_exactly_its_check) {
 INSTANTIATE_TEST_SUITE_P(
     Rules, ConformBroken,
     ::testing::Values(Variant{"none", nullptr}, Variant{"sip-period", "sip_period"},
-                      Variant{"config-oversized", "config_size"}, Variant{"no-watchdog", "watchdog"},
+                      Variant{"config-oversized", "config_size"}, Variant{"config-like-p3dx", "config_size", "DEVIATES"},
+                      Variant{"no-watchdog", "watchdog"},
                       Variant{"stale-stream", "reconnect_encoder_stream"}, Variant{"no-resync", "resync_garbage"},
                       Variant{"no-interbyte-timeout", "interbyte_timeout"},
                       Variant{"bad-checksum-accepted", "bad_checksum"}),

@@ -276,6 +276,20 @@ TEST(ConformUsage, moving_checks_without_a_terminal_and_without_yes_are_skipped)
   EXPECT_NE(c.errors.find("--yes"), std::string::npos) << c.errors;
 }
 
+TEST(ConformUsage, a_silent_target_fails_the_handshake_with_exit_code_1) {
+  const int master = ::posix_openpt(O_RDWR | O_NOCTTY);
+  ASSERT_GE(master, 0);
+  ASSERT_EQ(::grantpt(master), 0);
+  ASSERT_EQ(::unlockpt(master), 0);
+  const std::string slave = ::ptsname(master);
+  const Conform c = run_conform(slave + " --safe --json");  // nobody answers on the master side
+  ::close(master);
+  EXPECT_EQ(c.code, 1);
+  ASSERT_EQ(c.statuses.size(), 1u) << c.output;
+  EXPECT_EQ(c.statuses.at("handshake"), "FAIL");
+  EXPECT_NE(c.report["checks"][0]["seen"].get<std::string>().find("no answer to SYNC0"), std::string::npos) << c.output;
+}
+
 TEST(ConformUsage, help_and_version) {
   const Conform help = run_conform("--help");
   EXPECT_EQ(help.code, 0);

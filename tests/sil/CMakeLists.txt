@@ -116,7 +116,8 @@ if(TARGET wmaze-sim AND TARGET wmaze_app AND TARGET wmaze-proto AND TARGET wmaze
   add_dependencies(sil_conform_test wmaze-sim wmaze-proto wmaze_broken_arcos)
   wmaze_warnings(sil_conform_test)
   add_test(NAME sil_conform_test COMMAND sil_conform_test --gtest_filter=-ConformSimQemu.*)
-  set_tests_properties(sil_conform_test PROPERTIES TIMEOUT 600 LABELS input)
+  # Alone too: every run is judged on wall-clock timing (SIP period, watchdog), which a parallel test's load skews.
+  set_tests_properties(sil_conform_test PROPERTIES TIMEOUT 600 LABELS input RUN_SERIAL ON)
   wmaze_input_test(sil_conform_test)
   # As sil_sim_qemu_test: alone, since QEMU and the client share the two cores and the checks are timed.
   add_test(NAME sil_conform_qemu_test COMMAND sil_conform_test --gtest_filter=ConformSimQemu.*)

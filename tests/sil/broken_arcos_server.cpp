@@ -88,8 +88,12 @@ class DoubleUart final : public hal::Uart {
         done += static_cast<std::size_t>(n);
       } else if (n < 0 && errno == EINTR) {
         continue;
+      } else if (n < 0 && errno == EAGAIN) {
+        // A client slow to read (a loaded machine): wait for room a while, as a UART's sender would, then drop.
+        pollfd p{fd_, POLLOUT, 0};
+        if (::poll(&p, 1, 200) <= 0) return;
       } else {
-        return;  // no client reading: drop
+        return;
       }
     }
   }

@@ -6,6 +6,7 @@ if(TARGET wmaze_experiment AND TARGET wmaze_world AND TARGET wmaze_learn)
     run_options.cpp
     report.cpp
     cmd_train.cpp
+    catalogue.cpp
     cmd_reproduce.cpp
     cmd_sweep.cpp
     nonstationary.cpp
@@ -35,7 +36,7 @@ if(TARGET wmaze_app)
   target_link_libraries(wmaze PRIVATE wmaze_app)
   target_compile_definitions(wmaze PRIVATE WMAZE_HAS_EXPERIMENT)
 endif()
-target_compile_definitions(wmaze PRIVATE WMAZE_VERSION="${PROJECT_VERSION}")
+
 wmaze_warnings(wmaze)
 
 # The camera and vision subcommands (render, vision, vision calibrate) in their own library.

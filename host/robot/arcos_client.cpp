@@ -239,21 +239,7 @@ void ArcosClient::disconnect() {
 }
 
 bool ArcosClient::reconnect() {
-  const auto deadline = std::chrono::steady_clock::now() + options_.reconnect_window;
-  do {
-    ++session_.stats().reconnects;
-    try {
-      session_.open(path_, options_.session.baud);
-      open_session();
-      return true;
-    } catch (const io::IoError&) {
-      // The device (or its link) is not back yet: wait a little on the wall clock and retry.
-      session_.run_until([] { return false; }, std::chrono::milliseconds(200));
-    } catch (const LinkError&) {
-      session_.run_until([] { return false; }, std::chrono::milliseconds(50));
-    }
-  } while (std::chrono::steady_clock::now() < deadline);
-  return false;
+  return session_.reconnect(path_, options_.session.baud, options_.reconnect_window, [this] { open_session(); });
 }
 
 void ArcosClient::on_frame(const protocol::FrameView& frame) {
@@ -322,6 +308,7 @@ void ArcosClient::on_sip(const protocol::StandardSip& sip, std::size_t frame_byt
   state_.moving = sip.moving;
   state_.flags = static_cast<std::uint16_t>(sip.flags);
   state_.motors_enabled = (sip.flags & 1) != 0;
+  state_.stall_bumpers = sip.stall_bumpers;
   state_.left_stalled = (sip.stall_bumpers & 0x1) != 0;
   state_.right_stalled = (sip.stall_bumpers & 0x100) != 0;
   state_.battery_v = static_cast<double>(sip.battery) / 10.0;

@@ -11,7 +11,6 @@ wmaze_warnings(wmaze_proto_link)
 
 add_executable(wmaze-proto main.cpp)
 target_link_libraries(wmaze-proto PRIVATE wmaze_proto_link wmaze::cli)
-target_compile_definitions(wmaze-proto PRIVATE WMAZE_VERSION="${PROJECT_VERSION}")
 wmaze_warnings(wmaze-proto)
 # GCC 12 at -O3 reports std::string's operator+ as overlapping memcpy (GCC bug 105329, a false positive).
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")

@@ -18,6 +18,7 @@
 
 #include "capture.hpp"
 #include "cli/number_options.hpp"
+#include "cli/version.hpp"
 #include "conform.hpp"
 #include "encode.hpp"
 #include "io/serial_port.hpp"
@@ -203,7 +204,7 @@ int run_conform(wmaze::proto::ConformOptions o, bool json, bool yes, bool ir, bo
 int main(int argc, char** argv) {
   CLI::App app{"wmaze-proto - read and write the ARCOS framed serial protocol (Pioneer and IR board links)"};
   app.require_subcommand(1, 1);
-  app.set_version_flag("--version", std::string("wmaze-proto ") + WMAZE_VERSION);
+  app.set_version_flag("--version", wmaze::cli::version_line("wmaze-proto"));
 
   // decode
   auto* decode = app.add_subcommand(

@@ -140,11 +140,11 @@ const std::set<std::string> kIrChecks{"handshake", "identity", "quiet_before_ope
                                       "ir_status_fields", "ir_settings", "resync_garbage", "bad_checksum", "interbyte_timeout",
                                       "close", "reconnect_settings"};
 
-// What wmaze-sim fails today, from issue #16's list of emulator faults. TODO(lead): once the SIMSTAT stream is reset
-// at OPEN and the decoders time out between bytes, delete these entries (the checks then PASS).
-const Statuses kSimPioneerToday{{"reconnect_simstat_stream", "FAIL"},  // TODO(lead): #16 fault 1
-                                {"interbyte_timeout", "FAIL"}};        // TODO(lead): #16 fault 2
-const Statuses kSimIrToday{{"interbyte_timeout", "FAIL"}};             // TODO(lead): #16 fault 2, the IR board's decoder
+// What wmaze-sim is allowed to fail: nothing. Before the emulator fixes of issue #16 (main's 4102310) these two failed,
+// reconnect_simstat_stream (10 SIMSTAT in the 10 SIPs of a new session, fault 1) and interbyte_timeout (the command
+// after a cut frame swallowed until more bytes came, fault 2, on both images); after them every check passes.
+const Statuses kSimPioneerToday{};
+const Statuses kSimIrToday{};
 
 // --- against wmaze-sim ---
 

@@ -571,9 +571,13 @@ TEST_P(SimFaults, the_watchdog_stops_the_robot_within_2_1_s_of_robot_time_after_
     c.wait_sips(15);
     return (c.state().x_m - x0) / 1.5;
   };
+  // Under QEMU a SIP's odometry can be older still: the simulator sends the counts only while the board's injection
+  // input is empty, which (likely) waits longer since both sonar arrays ping (two PINGs per 40 ms). Seen: 0.0973 m/s,
+  // 4 mm short over the 1.5 s, in 2 of 6 runs.
+  const double tolerance = qemu() ? 0.004 : 0.002;
   c.vel(0.1);
   c.wait_sips(3);
-  ASSERT_NEAR(speed_mps(), 0.1, 0.002);
+  ASSERT_NEAR(speed_mps(), 0.1, tolerance);
   c.pulse();  // the last packet; robot time from here is counted in SIPs
   std::vector<double> x;  // odometry at each SIP after it
   for (int i = 0; i < 30; ++i) {
@@ -587,7 +591,7 @@ TEST_P(SimFaults, the_watchdog_stops_the_robot_within_2_1_s_of_robot_time_after_
   // A command revives it: the setpoints are resumed.
   c.pulse();
   c.wait_sips(3);
-  EXPECT_NEAR(speed_mps(), 0.1, 0.002);
+  EXPECT_NEAR(speed_mps(), 0.1, tolerance);
 }
 
 TEST_P(SimFaults, the_client_reconnects_after_a_hang_up) {

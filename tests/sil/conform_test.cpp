@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "robot/arcos_client.hpp"
+#include "free_port.hpp"
 #include "sim_process.hpp"
 
 namespace wmaze {
@@ -174,18 +175,7 @@ std::array<std::int64_t, 3> true_pose(const std::string& pioneer) {
   return {stat->true_x, stat->true_y, stat->true_th};
 }
 
-// A free loopback port: bind to 0, read it back, release it.
-int free_port() {
-  const int probe = ::socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  EXPECT_EQ(::bind(probe, reinterpret_cast<sockaddr*>(&a), sizeof a), 0);
-  socklen_t len = sizeof a;
-  ::getsockname(probe, reinterpret_cast<sockaddr*>(&a), &len);
-  ::close(probe);
-  return ntohs(a.sin_port);
-}
+using test::free_port;
 
 // Over TCP, as against MobileSim; the pose is read back through the pty.
 TEST(ConformSim, safe_mode_over_tcp_skips_every_moving_check_and_leaves_the_robot_where_it_was) {

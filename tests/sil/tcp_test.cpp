@@ -19,23 +19,13 @@
 #include "robot/arcos_client.hpp"
 #include "run_options.hpp"
 #include "sim/devices/tcp_read_probe.hpp"
+#include "free_port.hpp"
 #include "sim_process.hpp"
 
 namespace wmaze {
 namespace {
 
-// A free loopback port: bind to 0, read it back, release it.
-int free_port() {
-  const int probe = ::socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  EXPECT_EQ(::bind(probe, reinterpret_cast<sockaddr*>(&a), sizeof a), 0);
-  socklen_t len = sizeof a;
-  ::getsockname(probe, reinterpret_cast<sockaddr*>(&a), &len);
-  ::close(probe);
-  return ntohs(a.sin_port);
-}
+using test::free_port;
 
 TEST(TcpReadProbe, sees_the_bytes_a_loopback_client_has_not_read_yet) {
   const int listener = ::socket(AF_INET, SOCK_STREAM, 0);

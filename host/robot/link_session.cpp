@@ -21,7 +21,6 @@ void LinkSession::open(const std::string& path, unsigned baud) {
   close();
   port_.open(path, baud);
   decoder_ = protocol::FrameDecoder{};
-  gap_timer_.cancel();
   lost_ = false;
   pending_.clear();
   port_.start_reading([this](std::span<const std::uint8_t> bytes) { on_bytes(bytes); },

@@ -54,10 +54,11 @@ class Link {
       if (event.kind == protocol::DecoderEvent::Kind::kFrame) handle(event.frame(), now_ms, core);
     };
     std::array<std::uint8_t, 16> chunk;
-    for (bool first = true;; first = false) {
+    for (;;) {
       const std::size_t n = uart_->read(chunk);
-      // Checked before new bytes too: after a silence they begin afresh rather than complete the old frame.
-      if (first && inter_byte_timeout_ms_ != 0 && !decoder_.idle() && now_ms - last_byte_ms_ >= inter_byte_timeout_ms_) {
+      // Checked before new bytes too: after a silence they begin afresh rather than complete the old frame (once
+      // bytes came this tick, last_byte_ms_ is now_ms and this no longer holds).
+      if (inter_byte_timeout_ms_ != 0 && !decoder_.idle() && now_ms - last_byte_ms_ >= inter_byte_timeout_ms_) {
         decoder_.time_out(on_event);
       }
       if (n == 0) return;

@@ -26,12 +26,41 @@ void FrameDecoder::make_room() noexcept {
   const Index keep_from = state_ == State::kHunt ? static_cast<Index>(head_ - 1) : start_;
   const auto shift = static_cast<Index>(keep_from - keep_from % kCheckpointEvery);
   const Index kept = head_ - shift;
-  for (Index i = 0; i < kept; ++i) buffer_[i] = buffer_[shift + i];
-  for (Index i = 0; i * kCheckpointEvery < kept; ++i) checkpoints_[i] = checkpoints_[shift / kCheckpointEvery + i];
+  __builtin_memmove(&buffer_[0], &buffer_[shift], kept);
+  __builtin_memmove(&checkpoints_[0], &checkpoints_[shift / kCheckpointEvery],
+                    (kept + kCheckpointEvery - 1) / kCheckpointEvery * sizeof checkpoints_[0]);
   head_ = kept;
   cursor_ = static_cast<Index>(cursor_ - shift);
   start_ = static_cast<Index>(start_ - shift);
   end_ = static_cast<Index>(end_ - shift);
+}
+
+void FrameDecoder::push_run(const std::uint8_t* in, std::size_t n) noexcept {
+  if (n == 0) return;
+  if (head_ == 0) {  // the very first byte completes no pair
+    buffer_[head_++] = *in++;
+    --n;
+  }
+  unsigned h = head_;
+  unsigned prev = buffer_[h - 1];
+  // `now`: the running sum of the parity of the pair the next byte completes (that of h - 1); `other`: the next.
+  std::uint16_t now = running_sum_[(h - 1) % 2];
+  std::uint16_t other = running_sum_[h % 2];
+  for (const std::uint8_t* stop = in + n; in != stop; ++in, ++h) {
+    const unsigned byte = *in;
+    buffer_[h] = static_cast<std::uint8_t>(byte);
+    const unsigned q = h - 1;
+    now = static_cast<std::uint16_t>(now + ((prev << 8) | byte));
+    if (q % kCheckpointEvery < 2) checkpoints_[q / kCheckpointEvery][q % 2] = now;
+    prev = byte;
+    const std::uint16_t t = now;
+    now = other;
+    other = t;
+  }
+  // `other` now holds the sum of the parity of the last pair (h - 2), `now` the other one.
+  running_sum_[h % 2] = other;
+  running_sum_[(h - 1) % 2] = now;
+  head_ = static_cast<Index>(h);
 }
 
 inline unsigned FrameDecoder::pair_sum_through(unsigned x) const noexcept {
@@ -73,6 +102,36 @@ bool FrameDecoder::step(DecoderEvent& e, bool ended) noexcept {
   unsigned end = end_;
   std::uint32_t garbage = garbage_;
   State state = state_;
+  // The pending span too: its bytes added in this call (`unsynced`) reach the counters when the span goes out
+  // or the call ends, so a run of rejections of one cause is additions in registers, not in memory.
+  std::uint32_t pending = pending_bytes_;
+  RejectCause pending_cause = pending_cause_;
+  std::uint32_t unsynced = 0;
+  auto sync_pending = [&] {
+    counters_.rejected_bytes[static_cast<std::size_t>(pending_cause)] += unsynced;
+    unsynced = 0;
+  };
+  auto take_pending = [&] {
+    if (pending == 0) return false;
+    sync_pending();
+    e = {DecoderEvent::Kind::kRejected, pending_cause, pending, {}};
+    pending = 0;
+    return true;
+  };
+  // Rejected bytes join the pending span when of its cause, else push it out into `e` (true) and become it.
+  auto add_rejected = [&](RejectCause cause, std::uint32_t bytes) {
+    if (pending != 0 && pending_cause == cause) {
+      pending += bytes;
+      unsynced += bytes;
+      return false;
+    }
+    const bool out = take_pending();
+    ++counters_.rejected_spans[static_cast<std::size_t>(cause)];
+    pending_cause = cause;
+    pending = bytes;
+    unsynced = bytes;
+    return out;
+  };
   // Rejects the candidate [start, extent_end) up to its next FA at or after `from`, where hunting resumes
   // (the bytes before `from` are known not to be FA).
   auto reject = [&](RejectCause cause, unsigned from, unsigned extent_end) {
@@ -80,12 +139,12 @@ bool FrameDecoder::step(DecoderEvent& e, bool ended) noexcept {
     while (keep < extent_end && buffer_[keep] != kSync1) ++keep;
     cursor = keep;
     state = State::kHunt;
-    return add_rejected(cause, keep - start, e);
+    return add_rejected(cause, keep - start);
   };
   auto end_garbage = [&] {
     const std::uint32_t n = garbage;
     garbage = 0;
-    return n != 0 && add_rejected(RejectCause::kGarbage, n, e);
+    return n != 0 && add_rejected(RejectCause::kGarbage, n);
   };
   const bool event = [&] {
     for (;;) {
@@ -127,7 +186,7 @@ bool FrameDecoder::step(DecoderEvent& e, bool ended) noexcept {
             continue;
           }
           state = State::kGood;
-          if (take_pending(e)) return true;
+          if (take_pending()) return true;
           [[fallthrough]];
         case State::kGood: {
           const std::size_t length = end - start;
@@ -141,7 +200,7 @@ bool FrameDecoder::step(DecoderEvent& e, bool ended) noexcept {
       }
       // The window has run out in `state`.
       if (!ended) return false;
-      if (state == State::kHunt) return end_garbage() || take_pending(e);
+      if (state == State::kHunt) return end_garbage() || take_pending();
       if (reject(cut_cause_, start + 1, head)) return true;
     }
   }();
@@ -150,28 +209,10 @@ bool FrameDecoder::step(DecoderEvent& e, bool ended) noexcept {
   end_ = static_cast<Index>(end);
   garbage_ = garbage;
   state_ = state;
+  sync_pending();
+  pending_bytes_ = pending;
+  pending_cause_ = pending_cause;
   return event;
-}
-
-bool FrameDecoder::add_rejected(RejectCause cause, std::uint32_t bytes, DecoderEvent& e) noexcept {
-  const auto c = static_cast<std::size_t>(cause);
-  counters_.rejected_bytes[c] += bytes;
-  if (pending_bytes_ != 0 && pending_cause_ == cause) {
-    pending_bytes_ += bytes;
-    return false;
-  }
-  const bool out = take_pending(e);
-  ++counters_.rejected_spans[c];
-  pending_cause_ = cause;
-  pending_bytes_ = bytes;
-  return out;
-}
-
-bool FrameDecoder::take_pending(DecoderEvent& e) noexcept {
-  if (pending_bytes_ == 0) return false;
-  e = {DecoderEvent::Kind::kRejected, pending_cause_, pending_bytes_, {}};
-  pending_bytes_ = 0;
-  return true;
 }
 
 }  // namespace wmaze::protocol

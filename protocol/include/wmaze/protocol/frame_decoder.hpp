@@ -57,8 +57,8 @@ struct DecoderEvent {
 // The bytes since the candidate's FA stay in a buffer, with running sums of byte pairs checkpointed every 8
 // bytes, so each candidate's checksum takes a few additions whatever its length: a rescan costs one step per
 // candidate FA, not one per byte after it, and the worst case (FA FB CC repeated) is linear in the input.
-// A rejection of the pending span's cause only lengthens it, so that input costs one call per candidate and
-// no events. It needs no more memory than the rescanning decoder did (the IR board has 2 KB of RAM for two).
+// A rejection of the pending span's cause only lengthens it (in a register), and feed(span) stores a run of bytes
+// before running the machine over it once, so that input costs a loop turn per candidate and no events. It needs no more memory than the rescanning decoder did (the IR board has 2 KB of RAM for two).
 // No heap, no time: call finish() at the end of the input, time_out() after an inter-byte timeout.
 class FrameDecoder {
  public:
@@ -83,9 +83,23 @@ class FrameDecoder {
     while (step(e, false)) on_event(e);
   }
 
+  // Feeds a run of bytes: stored as many at a time as the buffer has room for, then the machine runs over them
+  // in one call, so a burst of candidates (sync bytes repeated) costs a loop turn each, not a call each. The
+  // events are the same, in the same order, as feeding the bytes one by one.
   template <typename OnEvent>
   void feed(std::span<const std::uint8_t> bytes, OnEvent&& on_event) {
-    for (std::uint8_t b : bytes) feed(b, on_event);
+    const std::uint8_t* in = bytes.data();
+    std::size_t left = bytes.size();
+    while (left != 0) {
+      if (head_ == kBuffer) make_room();
+      const std::size_t room = kBuffer - head_;
+      const std::size_t n = left < room ? left : room;
+      push_run(in, n);
+      in += n;
+      left -= n;
+      DecoderEvent e;
+      while (step(e, false)) on_event(e);
+    }
   }
 
   // Ends the input: a frame in progress is reported truncated (and its tail rescanned), the pending span reported.
@@ -133,13 +147,12 @@ class FrameDecoder {
     sum = static_cast<std::uint16_t>(sum + ((buffer_[q] << 8) | byte));
     if (q % kCheckpointEvery < 2) checkpoints_[q / kCheckpointEvery][q % 2] = sum;
   }
+  // push() for n bytes that fit, the positions and sums in locals (a byte store may alias any member).
+  void push_run(const std::uint8_t* in, std::size_t n) noexcept;
   void make_room() noexcept;
   // Runs the machine over the bytes in the window until it has an event for `e` (true) or needs more input
   // (false). Once the input has `ended`, a candidate short of bytes is truncated, then the pending span goes.
   bool step(DecoderEvent& e, bool ended) noexcept;
-  // Rejected bytes join the pending span when of its cause, else push it out into `e` (true) and become it.
-  bool add_rejected(RejectCause cause, std::uint32_t bytes, DecoderEvent& e) noexcept;
-  bool take_pending(DecoderEvent& e) noexcept;
   // The sum (mod 2^16, in the low bits) of the pairs (b[q] << 8 | b[q + 1]) for q <= x, q = x mod 2, since
   // the first byte.
   unsigned pair_sum_through(unsigned x) const noexcept;

@@ -21,14 +21,31 @@ std::uint32_t DecoderCounters::total_rejected_bytes() const noexcept {
   return sum;
 }
 
+namespace {
+
+// Moves n bytes to a lower address. On the Cortex-M images a byte loop: memmove would be a library call that
+// the IR image's 8 KB of flash has no room for. Elsewhere memmove, which makes room for FA FB CC repeated in
+// about half the instructions.
+void move_down(void* to, const void* from, std::size_t n) noexcept {
+#if defined(__arm__) && !defined(__aarch64__)
+  auto* d = static_cast<std::uint8_t*>(to);
+  const auto* s = static_cast<const std::uint8_t*>(from);
+  for (std::size_t i = 0; i < n; ++i) d[i] = s[i];
+#else
+  __builtin_memmove(to, from, n);
+#endif
+}
+
+}  // namespace
+
 // Keeps the candidate (or, hunting, the last byte, which the next pair needs) from its checkpoint block on.
 void FrameDecoder::make_room() noexcept {
   const Index keep_from = state_ == State::kHunt ? static_cast<Index>(head_ - 1) : start_;
   const auto shift = static_cast<Index>(keep_from - keep_from % kCheckpointEvery);
   const Index kept = head_ - shift;
-  __builtin_memmove(&buffer_[0], &buffer_[shift], kept);
-  __builtin_memmove(&checkpoints_[0], &checkpoints_[shift / kCheckpointEvery],
-                    (kept + kCheckpointEvery - 1) / kCheckpointEvery * sizeof checkpoints_[0]);
+  move_down(&buffer_[0], &buffer_[shift], kept);
+  move_down(&checkpoints_[0], &checkpoints_[shift / kCheckpointEvery],
+            (kept + kCheckpointEvery - 1) / kCheckpointEvery * sizeof checkpoints_[0]);
   head_ = kept;
   cursor_ = static_cast<Index>(cursor_ - shift);
   start_ = static_cast<Index>(start_ - shift);
@@ -179,13 +196,29 @@ bool FrameDecoder::step(DecoderEvent& e, bool ended) noexcept {
           state = State::kWhole;
           [[fallthrough]];
         }
-        case State::kWhole:
-          if (head < end) break;
-          if (!checksum_matches(start, end)) {
+        case State::kWhole: {
+          // A bad candidate whose rescan begins with a whole valid header (FA FB CC repeated) goes straight on to
+          // that candidate's checksum; anything else is hunted for as usual.
+          bool good = false;
+          for (;;) {
+            if (head < end) goto window_out;
+            if (checksum_matches(start, end)) {
+              good = true;
+              break;
+            }
             if (reject(RejectCause::kBadChecksum, start + 3, end)) return true;  // past FB and a count (< FA)
-            continue;
+            const unsigned next = cursor;
+            if (next + 2 >= head || buffer_[next] != kSync1 || buffer_[next + 1] != kSync2) break;
+            const unsigned count = buffer_[next + 2];
+            if (count < kMinCount || count > kMaxCount) break;
+            start = next;
+            cursor = static_cast<unsigned>(next + kHeaderBytes);
+            end = static_cast<unsigned>(next + kHeaderBytes + count);
+            state = State::kWhole;
           }
+          if (!good) continue;
           state = State::kGood;
+        }
           if (take_pending()) return true;
           [[fallthrough]];
         case State::kGood: {
@@ -198,6 +231,7 @@ bool FrameDecoder::step(DecoderEvent& e, bool ended) noexcept {
           return true;
         }
       }
+    window_out:
       // The window has run out in `state`.
       if (!ended) return false;
       if (state == State::kHunt) return end_garbage() || take_pending();

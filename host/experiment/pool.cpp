@@ -12,45 +12,28 @@
 #include <thread>
 #include <toml++/toml.h>
 
+#include "config/toml_reader.hpp"
+
 #include "learn/random.hpp"
 
 namespace wmaze::experiment {
 
 namespace {
 
-[[noreturn]] void bad(const std::filesystem::path& file, const std::string& field, const std::string& what) {
-  throw std::runtime_error(file.string() + ": " + field + ": " + what);
-}
+using Reader = config::TomlReader<std::runtime_error>;
 
-double number(const toml::table& t, const std::filesystem::path& file, const std::string& key, double lo, double hi) {
-  const toml::node* n = t.at_path(key).node();
-  if (n == nullptr) bad(file, key, "missing");
-  const std::optional<double> v = n->value<double>();
-  if (!v || !std::isfinite(*v)) bad(file, key, "not a number");
-  if (*v < lo || *v > hi) bad(file, key, "out of range [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
-  return *v;
-}
-
-int whole(const toml::table& t, const std::filesystem::path& file, const std::string& key, int lo, int hi) {
-  const double v = number(t, file, key, lo, hi);
-  if (v != std::floor(v)) bad(file, key, "not a whole number");
-  return static_cast<int>(v);
-}
-
-std::vector<std::array<double, 2>> points(const toml::table& t, const std::filesystem::path& file,
-                                          const std::string& key, double radius) {
-  const toml::array* a = t.at_path(key).as_array();
-  if (a == nullptr || a->empty()) bad(file, key, "missing or empty (a list of [x, y] in metres)");
+// A non-empty list of [x, y] inside the pool.
+std::vector<std::array<double, 2>> points(const Reader& r, const toml::table& t, const std::string& path,
+                                          std::string_view key, double radius) {
+  const toml::array& a = r.array(t, path, key);
+  const std::string list = Reader::join(path, key);
+  if (a.empty()) r.fail(&a, list, "must not be empty (a list of [x, y] in metres)");
   std::vector<std::array<double, 2>> out;
-  for (std::size_t i = 0; i < a->size(); ++i) {
-    const std::string where = key + "[" + std::to_string(i) + "]";
-    const toml::array* p = (*a)[i].as_array();
-    if (p == nullptr || p->size() != 2) bad(file, where, "not an [x, y] pair");
-    const std::optional<double> x = (*p)[0].value<double>();
-    const std::optional<double> y = (*p)[1].value<double>();
-    if (!x || !y || !std::isfinite(*x) || !std::isfinite(*y)) bad(file, where, "not numbers");
-    if (std::hypot(*x, *y) >= radius) bad(file, where, "outside the pool");
-    out.push_back({*x, *y});
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const std::string where = Reader::index(list, i);
+    const auto xy = r.pair(*a.get(i), where, "an [x, y] pair in metres");
+    if (std::hypot(xy[0], xy[1]) >= radius) r.fail(a.get(i), where, "outside the pool");
+    out.push_back(xy);
   }
   return out;
 }
@@ -58,43 +41,55 @@ std::vector<std::array<double, 2>> points(const toml::table& t, const std::files
 }  // namespace
 
 PoolScenario load_pool_scenario(const std::filesystem::path& file) {
-  toml::table t;
-  try {
-    t = toml::parse_file(file.string());
-  } catch (const toml::parse_error& e) {
-    throw std::runtime_error(file.string() + ":" + std::to_string(e.source().begin.line) + ": " +
-                             std::string(e.description()));
-  }
+  const toml::table t = config::parse_toml_file<std::runtime_error>(file);
+  const Reader r(file.string());
+  r.only_keys(t, "", {"name", "assumptions", "pool", "swim", "tasks", "place_cells"});
   PoolScenario s;
-  if (const auto* name = t["name"].as_string()) s.name = name->get();
-  if (const toml::array* a = t["assumptions"].as_array()) {
-    for (const auto& n : *a) {
-      if (const auto* str = n.as_string()) s.assumptions.push_back(str->get());
+  if (auto name = r.maybe_string(t, "", "name")) s.name = *name;
+  if (const toml::node* n = t.get("assumptions")) {
+    const toml::array* a = n->as_array();
+    if (a == nullptr) r.fail(n, "assumptions", "must be an array of strings");
+    for (std::size_t i = 0; i < a->size(); ++i) {
+      auto str = a->get(i)->value_exact<std::string>();
+      if (!str) r.fail(a->get(i), Reader::index("assumptions", i), "must be a string");
+      s.assumptions.push_back(*str);
     }
   }
-  s.radius_m = number(t, file, "pool.radius_m", 0.1, 100.0);
-  s.platform_radius_m = number(t, file, "pool.platform_radius_m", 0.001, s.radius_m);
-  s.starts = points(t, file, "pool.starts", s.radius_m);
-  s.platforms = points(t, file, "pool.platforms", s.radius_m);
-  s.speed_mps = number(t, file, "swim.speed_mps", 1e-3, 100.0);
-  s.step_s = number(t, file, "swim.step_s", 1e-3, 10.0);
-  s.timeout_s = number(t, file, "swim.timeout_s", s.step_s, 1e5);
-  s.momentum = number(t, file, "swim.momentum", 0.0, 0.99);
-  s.trials_per_day = whole(t, file, "tasks.trials_per_day", 1, 1000);
-  s.reference_days = whole(t, file, "tasks.reference_days", 1, 1000);
+  const toml::table& pool = r.table(t, "", "pool");
+  r.only_keys(pool, "pool", {"radius_m", "platform_radius_m", "starts", "platforms"});
+  s.radius_m = r.number_in(pool, "pool", "radius_m", 0.1, 100.0);
+  s.platform_radius_m = r.number_in(pool, "pool", "platform_radius_m", 0.001, s.radius_m);
+  s.starts = points(r, pool, "pool", "starts", s.radius_m);
+  s.platforms = points(r, pool, "pool", "platforms", s.radius_m);
   const int sites = static_cast<int>(s.platforms.size());
-  s.reference_platform = whole(t, file, "tasks.reference_platform", 0, sites - 1);
-  s.reference_move_day = whole(t, file, "tasks.reference_move_day", 0, s.reference_days);
-  s.reference_moved_platform = whole(t, file, "tasks.reference_moved_platform", 0, sites - 1);
-  s.dmp_days = whole(t, file, "tasks.dmp_days", 1, 1000);
-  if (sites < 2) bad(file, "pool.platforms", "the DMP task needs at least two sites");
+  if (sites < 2) r.fail(pool.get("platforms"), "pool.platforms", "the DMP task needs at least two sites");
+
+  const toml::table& swim = r.table(t, "", "swim");
+  r.only_keys(swim, "swim", {"speed_mps", "step_s", "timeout_s", "momentum"});
+  s.speed_mps = r.number_in(swim, "swim", "speed_mps", 1e-3, 100.0);
+  s.step_s = r.number_in(swim, "swim", "step_s", 1e-3, 10.0);
+  s.timeout_s = r.number_in(swim, "swim", "timeout_s", s.step_s, 1e5);
+  s.momentum = r.number_in(swim, "swim", "momentum", 0.0, 0.99);
+
+  const toml::table& tasks = r.table(t, "", "tasks");
+  r.only_keys(tasks, "tasks", {"trials_per_day", "reference_days", "reference_platform", "reference_move_day",
+                               "reference_moved_platform", "dmp_days"});
+  s.trials_per_day = r.integer_in(tasks, "tasks", "trials_per_day", 1, 1000);
+  s.reference_days = r.integer_in(tasks, "tasks", "reference_days", 1, 1000);
+  s.reference_platform = r.integer_in(tasks, "tasks", "reference_platform", 0, sites - 1);
+  s.reference_move_day = r.integer_in(tasks, "tasks", "reference_move_day", 0, s.reference_days);
+  s.reference_moved_platform = r.integer_in(tasks, "tasks", "reference_moved_platform", 0, sites - 1);
+  s.dmp_days = r.integer_in(tasks, "tasks", "dmp_days", 1, 1000);
+
   s.field.circular = true;
   s.field.radius_m = s.radius_m;
   s.field.x_min_m = s.field.y_min_m = -s.radius_m;
   s.field.x_max_m = s.field.y_max_m = s.radius_m;
-  s.field.sigma_m = number(t, file, "place_cells.sigma_m", 1e-3, s.radius_m);
-  s.field.spacing_m = number(t, file, "place_cells.spacing_m", 1e-3, s.radius_m);
-  s.field.cutoff_sigmas = number(t, file, "place_cells.cutoff_sigmas", 1.0, 10.0);
+  const toml::table& cells = r.table(t, "", "place_cells");
+  r.only_keys(cells, "place_cells", {"sigma_m", "spacing_m", "cutoff_sigmas"});
+  s.field.sigma_m = r.number_in(cells, "place_cells", "sigma_m", 1e-3, s.radius_m);
+  s.field.spacing_m = r.number_in(cells, "place_cells", "spacing_m", 1e-3, s.radius_m);
+  s.field.cutoff_sigmas = r.number_in(cells, "place_cells", "cutoff_sigmas", 1.0, 10.0);
   return s;
 }
 

@@ -35,7 +35,8 @@ struct PoolScenario {
   learn::PlaceFieldLayout field{};  // the disc of the pool; sigma and spacing from the file
 };
 
-// Reads a pool scenario (TOML). Errors name the file and the field (std::runtime_error).
+// Reads a pool scenario (TOML). Errors name the file, the line and the field (std::runtime_error); unknown keys
+// are errors.
 [[nodiscard]] PoolScenario load_pool_scenario(const std::filesystem::path& file);
 
 enum class PoolTask { reference, dmp };

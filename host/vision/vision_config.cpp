@@ -8,6 +8,8 @@
 #include <sstream>
 #include <toml++/toml.h>
 
+#include "config/toml_reader.hpp"
+
 namespace wmaze::vision {
 
 VisionConfig default_vision_config() {
@@ -32,66 +34,7 @@ VisionConfig default_vision_config() {
 
 namespace {
 
-class Reader {
- public:
-  explicit Reader(std::string source) : source_(std::move(source)) {}
-  [[noreturn]] void fail(const toml::node* where, std::string_view key, std::string_view what) const {
-    std::ostringstream msg;
-    msg << source_;
-    if (where != nullptr && where->source().begin.line > 0) msg << ':' << where->source().begin.line;
-    msg << ": " << key << ": " << what;
-    throw VisionConfigError(msg.str());
-  }
-  void only_keys(const toml::table& t, std::string_view path, std::initializer_list<std::string_view> allowed) const {
-    for (auto&& [k, v] : t) {
-      if (std::find(allowed.begin(), allowed.end(), k.str()) == allowed.end()) {
-        std::ostringstream what;
-        what << "unknown key (allowed:";
-        for (std::string_view a : allowed) what << ' ' << a;
-        what << ')';
-        fail(&v, join(path, k.str()), what.str());
-      }
-    }
-  }
-  static std::string join(std::string_view path, std::string_view key) {
-    return path.empty() ? std::string(key) : std::string(path) + "." + std::string(key);
-  }
-  const toml::table* table(const toml::table& t, std::string_view path, std::string_view key) const {
-    const toml::node* n = t.get(key);
-    if (n == nullptr) return nullptr;
-    if (!n->is_table()) fail(n, join(path, key), "must be a table");
-    return n->as_table();
-  }
-  double number(const toml::node& n, std::string_view key) const {
-    if (auto f = n.value_exact<double>()) return *f;
-    if (auto i = n.value_exact<std::int64_t>()) return static_cast<double>(*i);
-    fail(&n, key, "must be a number");
-  }
-  void number(const toml::table& t, std::string_view path, std::string_view key, double lo, double hi, double& out) const {
-    const toml::node* n = t.get(key);
-    if (n == nullptr) return;
-    const double v = number(*n, join(path, key));
-    if (!(v >= lo && v <= hi)) {
-      std::ostringstream what;
-      what << "must be in [" << lo << ", " << hi << "], got " << v;
-      fail(n, join(path, key), what.str());
-    }
-    out = v;
-  }
-  void integer(const toml::table& t, std::string_view path, std::string_view key, int lo, int hi, int& out) const {
-    const toml::node* n = t.get(key);
-    if (n == nullptr) return;
-    auto v = n->value_exact<std::int64_t>();
-    if (!v) fail(n, join(path, key), "must be an integer");
-    if (*v < lo || *v > hi) {
-      fail(n, join(path, key), "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + std::to_string(*v));
-    }
-    out = static_cast<int>(*v);
-  }
-
- private:
-  std::string source_;
-};
+using Reader = config::TomlReader<VisionConfigError>;
 
 void read_rule(const Reader& r, const toml::table& t, const std::string& path, ColourRule& rule) {
   r.only_keys(t, path, {"hue_deg", "saturation_min", "value_min", "value_max", "dominant", "rgb_margin"});
@@ -105,9 +48,9 @@ void read_rule(const Reader& r, const toml::table& t, const std::string& path, C
     rule.hue_min_deg = lo;
     rule.hue_max_deg = hi;
   }
-  r.number(t, path, "saturation_min", 0.0, 1.0, rule.saturation_min);
-  r.number(t, path, "value_min", 0.0, 1.0, rule.value_min);
-  r.number(t, path, "value_max", 0.0, 1.0, rule.value_max);
+  r.maybe_number_in(t, path, "saturation_min", 0.0, 1.0, rule.saturation_min);
+  r.maybe_number_in(t, path, "value_min", 0.0, 1.0, rule.value_min);
+  r.maybe_number_in(t, path, "value_max", 0.0, 1.0, rule.value_max);
   if (rule.value_min > rule.value_max) r.fail(t.get("value_min"), Reader::join(path, "value_min"), "must not exceed value_max");
   if (const toml::node* n = t.get("dominant")) {
     auto s = n->value_exact<std::string>();
@@ -121,7 +64,7 @@ void read_rule(const Reader& r, const toml::table& t, const std::string& path, C
     }
     rule.dominant = dom;
   }
-  r.number(t, path, "rgb_margin", -255.0, 255.0, rule.rgb_margin);
+  r.maybe_number_in(t, path, "rgb_margin", -255.0, 255.0, rule.rgb_margin);
 }
 
 VisionConfig build(const toml::table& root, const std::string& source) {
@@ -129,35 +72,35 @@ VisionConfig build(const toml::table& root, const std::string& source) {
   VisionConfig c = default_vision_config();
   c.source = source;
   r.only_keys(root, "", {"pipeline", "geometry", "bins", "colours"});
-  if (const toml::table* p = r.table(root, "", "pipeline")) {
+  if (const toml::table* p = r.maybe_table(root, "", "pipeline")) {
     r.only_keys(*p, "pipeline", {"median_passes", "median_ksize", "side_rows", "min_width_px", "max_gap_px", "strip_width_px"});
-    r.integer(*p, "pipeline", "median_passes", 0, 20, c.median_passes);
-    r.integer(*p, "pipeline", "median_ksize", 3, 7, c.median_ksize);
+    r.maybe_integer_in(*p, "pipeline", "median_passes", 0, 20, c.median_passes);
+    r.maybe_integer_in(*p, "pipeline", "median_ksize", 3, 7, c.median_ksize);
     if (c.median_ksize % 2 == 0) r.fail(p->get("median_ksize"), "pipeline.median_ksize", "must be odd (3, 5 or 7)");
-    r.integer(*p, "pipeline", "side_rows", 1, 100, c.side_rows);
-    r.integer(*p, "pipeline", "min_width_px", 1, 1000, c.min_width_px);
-    r.integer(*p, "pipeline", "max_gap_px", 0, 100, c.max_gap_px);
-    r.integer(*p, "pipeline", "strip_width_px", 1, 100, c.strip_width_px);
+    r.maybe_integer_in(*p, "pipeline", "side_rows", 1, 100, c.side_rows);
+    r.maybe_integer_in(*p, "pipeline", "min_width_px", 1, 1000, c.min_width_px);
+    r.maybe_integer_in(*p, "pipeline", "max_gap_px", 0, 100, c.max_gap_px);
+    r.maybe_integer_in(*p, "pipeline", "strip_width_px", 1, 100, c.strip_width_px);
   }
-  if (const toml::table* g = r.table(root, "", "geometry")) {
+  if (const toml::table* g = r.maybe_table(root, "", "geometry")) {
     r.only_keys(*g, "geometry", {"camera_height_m", "panel_top_m", "panel_bottom_m"});
-    r.number(*g, "geometry", "camera_height_m", 0.0, 100.0, c.camera_height_m);
-    r.number(*g, "geometry", "panel_top_m", 0.0, 100.0, c.panel_top_m);
-    r.number(*g, "geometry", "panel_bottom_m", 0.0, 100.0, c.panel_bottom_m);
+    r.maybe_number_in(*g, "geometry", "camera_height_m", 0.0, 100.0, c.camera_height_m);
+    r.maybe_number_in(*g, "geometry", "panel_top_m", 0.0, 100.0, c.panel_top_m);
+    r.maybe_number_in(*g, "geometry", "panel_bottom_m", 0.0, 100.0, c.panel_bottom_m);
     if (!(c.panel_top_m > c.camera_height_m && c.camera_height_m >= c.panel_bottom_m)) {
       r.fail(g, "geometry", "need panel_bottom_m <= camera_height_m < panel_top_m (the panels cross the horizon)");
     }
   }
   const std::array<std::string_view, kPanelColours> names{"blue", "green", "yellow", "red"};
-  if (const toml::table* b = r.table(root, "", "bins")) {
+  if (const toml::table* b = r.maybe_table(root, "", "bins")) {
     r.only_keys(*b, "bins", {"blue", "green", "yellow", "red"});
-    for (std::size_t i = 0; i < names.size(); ++i) r.integer(*b, "bins", names[i], 0, 64, c.bins[i]);
+    for (std::size_t i = 0; i < names.size(); ++i) r.maybe_integer_in(*b, "bins", names[i], 0, 64, c.bins[i]);
   }
-  if (const toml::table* cs = r.table(root, "", "colours")) {
+  if (const toml::table* cs = r.maybe_table(root, "", "colours")) {
     r.only_keys(*cs, "colours", {"blue", "green", "yellow", "red"});
     for (std::size_t i = 0; i < names.size(); ++i) {
       const std::string path = "colours." + std::string(names[i]);
-      if (const toml::table* t = r.table(*cs, "colours", names[i])) read_rule(r, *t, path, c.rules[i]);
+      if (const toml::table* t = r.maybe_table(*cs, "colours", names[i])) read_rule(r, *t, path, c.rules[i]);
     }
   }
   return c;
@@ -166,29 +109,11 @@ VisionConfig build(const toml::table& root, const std::string& source) {
 }  // namespace
 
 VisionConfig parse_vision_config(std::string_view text, std::string_view source_name) {
-  toml::table root;
-  try {
-    root = toml::parse(text, source_name);
-  } catch (const toml::parse_error& e) {
-    std::ostringstream msg;
-    msg << source_name << ':' << e.source().begin.line << ": (TOML syntax): " << e.description();
-    throw VisionConfigError(msg.str());
-  }
-  return build(root, std::string(source_name));
+  return build(config::parse_toml_text<VisionConfigError>(text, source_name), std::string(source_name));
 }
 
 VisionConfig load_vision_config(const std::filesystem::path& file) {
-  toml::table root;
-  try {
-    root = toml::parse_file(file.string());
-  } catch (const toml::parse_error& e) {
-    std::ostringstream msg;
-    msg << file.string();
-    if (e.source().begin.line > 0) msg << ':' << e.source().begin.line;
-    msg << ": (TOML syntax): " << e.description();
-    throw VisionConfigError(msg.str());
-  }
-  return build(root, file.string());
+  return build(config::parse_toml_file<VisionConfigError>(file), file.string());
 }
 
 }  // namespace wmaze::vision

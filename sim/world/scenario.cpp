@@ -11,6 +11,8 @@
 #include <utility>
 #include <toml++/toml.h>
 
+#include "config/toml_reader.hpp"
+
 namespace wmaze::world {
 
 std::string_view colour_name(Colour c) {
@@ -57,129 +59,15 @@ namespace {
 
 constexpr double kOnWallTolerance_m = 1e-6;
 
-// Walks a parsed document, remembering the source name for messages.
-class Reader {
- public:
-  explicit Reader(std::string source) : source_(std::move(source)) {}
+using Reader = config::TomlReader<ScenarioError>;
 
-  [[noreturn]] void fail(const toml::node* where, std::string_view key, std::string_view what) const {
-    std::ostringstream msg;
-    msg << source_;
-    if (where != nullptr && where->source().begin.line > 0) msg << ':' << where->source().begin.line;
-    msg << ": " << key << ": " << what;
-    throw ScenarioError(msg.str());
-  }
-
-  // Unknown keys are errors (a typo must not silently fall back to a default).
-  void only_keys(const toml::table& t, std::string_view path, std::initializer_list<std::string_view> allowed) const {
-    for (auto&& [k, v] : t) {
-      if (std::find(allowed.begin(), allowed.end(), k.str()) == allowed.end()) {
-        std::ostringstream what;
-        what << "unknown key (allowed:";
-        for (std::string_view a : allowed) what << ' ' << a;
-        what << ')';
-        fail(&v, join(path, k.str()), what.str());
-      }
-    }
-  }
-
-  static std::string join(std::string_view path, std::string_view key) {
-    if (path.empty()) return std::string(key);
-    return std::string(path) + "." + std::string(key);
-  }
-  static std::string index(std::string_view path, std::size_t i) {
-    return std::string(path) + "[" + std::to_string(i) + "]";
-  }
-
-  const toml::node& need(const toml::table& t, std::string_view path, std::string_view key) const {
-    const toml::node* n = t.get(key);
-    if (n == nullptr) fail(&t, join(path, key), "missing");
-    return *n;
-  }
-
-  const toml::table& table(const toml::table& t, std::string_view path, std::string_view key) const {
-    const toml::node& n = need(t, path, key);
-    if (!n.is_table()) fail(&n, join(path, key), "must be a table");
-    return *n.as_table();
-  }
-
-  const toml::array& array(const toml::table& t, std::string_view path, std::string_view key) const {
-    const toml::node& n = need(t, path, key);
-    if (!n.is_array()) fail(&n, join(path, key), "must be an array");
-    return *n.as_array();
-  }
-
-  double number(const toml::node& n, std::string_view key) const {
-    if (auto f = n.value_exact<double>()) return *f;
-    if (auto i = n.value_exact<std::int64_t>()) return static_cast<double>(*i);
-    fail(&n, key, "must be a number");
-  }
-
-  double number(const toml::table& t, std::string_view path, std::string_view key) const {
-    return number(need(t, path, key), join(path, key));
-  }
-
-  std::optional<double> maybe_number(const toml::table& t, std::string_view path, std::string_view key) const {
-    const toml::node* n = t.get(key);
-    if (n == nullptr) return std::nullopt;
-    return number(*n, join(path, key));
-  }
-
-  double positive(const toml::table& t, std::string_view path, std::string_view key) const {
-    const double v = number(t, path, key);
-    if (!(v > 0.0) || !std::isfinite(v)) fail(t.get(key), join(path, key), "must be positive, got " + fmt(v));
-    return v;
-  }
-
-  double non_negative(const toml::table& t, std::string_view path, std::string_view key) const {
-    const double v = number(t, path, key);
-    if (!(v >= 0.0) || !std::isfinite(v)) fail(t.get(key), join(path, key), "must not be negative, got " + fmt(v));
-    return v;
-  }
-
-  int integer(const toml::table& t, std::string_view path, std::string_view key, int min_value) const {
-    const toml::node& n = need(t, path, key);
-    auto i = n.value_exact<std::int64_t>();
-    if (!i) fail(&n, join(path, key), "must be an integer");
-    if (*i < min_value || *i > 100'000'000) {
-      fail(&n, join(path, key), "must be an integer in [" + std::to_string(min_value) + ", 100000000], got " +
-                                    std::to_string(*i));
-    }
-    return static_cast<int>(*i);
-  }
-
-  std::string string(const toml::table& t, std::string_view path, std::string_view key) const {
-    const toml::node& n = need(t, path, key);
-    auto s = n.value_exact<std::string>();
-    if (!s) fail(&n, join(path, key), "must be a string");
-    return *s;
-  }
-
-  Vec2 point(const toml::node& n, std::string_view key) const {
-    const toml::array* a = n.as_array();
-    if (a == nullptr || a->size() != 2) fail(&n, key, "must be a point [x, y] in metres");
-    return {number(*a->get(0), key), number(*a->get(1), key)};
-  }
-
-  Vec2 point(const toml::table& t, std::string_view path, std::string_view key) const {
-    return point(need(t, path, key), join(path, key));
-  }
-
-  const toml::table& element_table(const toml::array& a, std::size_t i, std::string_view path) const {
-    const toml::table* t = a.get(i)->as_table();
-    if (t == nullptr) fail(a.get(i), index(path, i), "must be a table");
-    return *t;
-  }
-
-  static std::string fmt(double v) {
-    std::ostringstream s;
-    s << v;
-    return s.str();
-  }
-
- private:
-  std::string source_;
-};
+Vec2 point(const Reader& r, const toml::node& n, std::string_view key) {
+  const auto xy = r.pair(n, key, "a point [x, y] in metres");
+  return {xy[0], xy[1]};
+}
+Vec2 point(const Reader& r, const toml::table& t, std::string_view path, std::string_view key) {
+  return point(r, r.need(t, path, key), Reader::join(path, key));
+}
 
 Colour parse_colour(const Reader& r, const toml::table& t, std::string_view path) {
   const std::string s = r.string(t, path, "colour");
@@ -200,8 +88,8 @@ void read_walls(const Reader& r, const toml::table& root, Scenario& s) {
     r.only_keys(t, path, {"name", "from", "to"});
     Wall w;
     w.name = r.string(t, path, "name");
-    w.from = r.point(t, path, "from");
-    w.to = r.point(t, path, "to");
+    w.from = point(r, t, path, "from");
+    w.to = point(r, t, path, "to");
     const Vec2 d = w.to - w.from;
     const double len = norm(d);
     if (!(len > 0.0)) r.fail(&t, path, "wall has zero length");
@@ -239,7 +127,7 @@ void read_panels(const Reader& r, const toml::table& root, Scenario& s) {
     auto it = std::find_if(s.walls.begin(), s.walls.end(), [&](const Wall& w) { return w.name == wall_name; });
     if (it == s.walls.end()) r.fail(t.get("wall"), Reader::join(path, "wall"), "no wall named \"" + wall_name + "\"");
     p.wall = static_cast<int>(it - s.walls.begin());
-    p.centre = r.point(t, path, "centre");
+    p.centre = point(r, t, path, "centre");
     p.width_m = r.positive(t, path, "width_m");
     p.bottom_m = r.non_negative(t, path, "bottom_m");
     p.top_m = r.number(t, path, "top_m");
@@ -283,8 +171,8 @@ void read_cameras(const Reader& r, const toml::table& root, Scenario& s) {
     const double fov = r.positive(t, path, "fov_deg");
     if (fov >= 180.0) r.fail(t.get("fov_deg"), Reader::join(path, "fov_deg"), "a pinhole camera needs a field of view under 180 deg");
     c.fov_rad = deg_to_rad(fov);
-    c.width_px = r.integer(t, path, "width_px", 1);
-    c.height_px = r.integer(t, path, "height_px", 1);
+    c.width_px = r.integer_in(t, path, "width_px", 1, 100'000'000);
+    c.height_px = r.integer_in(t, path, "height_px", 1, 100'000'000);
     c.range_m = r.positive(t, path, "range_m");
     c.height_m = r.non_negative(t, path, "height_m");
     s.cameras.push_back(c);
@@ -296,7 +184,7 @@ void read_robot(const Reader& r, const toml::table& root, Scenario& s) {
   r.only_keys(t, "robot", {"radius_m", "step_s", "max_moves", "actions"});
   s.robot_radius_m = r.positive(t, "robot", "radius_m");
   s.step_s = r.positive(t, "robot", "step_s");
-  s.max_moves = r.integer(t, "robot", "max_moves", 1);
+  s.max_moves = r.integer_in(t, "robot", "max_moves", 1, 100'000'000);
   const toml::array& acts = r.array(t, "robot", "actions");
   if (acts.empty()) r.fail(&acts, "robot.actions", "need at least one action");
   for (std::size_t i = 0; i < acts.size(); ++i) {
@@ -316,7 +204,7 @@ void read_robot(const Reader& r, const toml::table& root, Scenario& s) {
 void read_platform_and_starts(const Reader& r, const toml::table& root, Scenario& s) {
   const toml::table& p = r.table(root, "", "platform");
   r.only_keys(p, "platform", {"centre", "radius_m"});
-  s.platform.centre = r.point(p, "platform", "centre");
+  s.platform.centre = point(r, p, "platform", "centre");
   s.platform.radius_m = r.positive(p, "platform", "radius_m");
   if (s.clearance_m(s.platform.centre) <= 0.0) r.fail(p.get("centre"), "platform.centre", "outside the arena");
 
@@ -338,7 +226,7 @@ void read_platform_and_starts(const Reader& r, const toml::table& root, Scenario
   const Vec2 c = s.centre();
   for (std::size_t i = 0; i < pos.size(); ++i) {
     const std::string path = Reader::index("starts.positions", i);
-    const Vec2 q = r.point(*pos.get(i), path);
+    const Vec2 q = point(r, *pos.get(i), path);
     if (s.clearance_m(q) < s.robot_radius_m) {
       r.fail(pos.get(i), path, "start outside the arena (the robot's centre must be at least robot.radius_m inside)");
     }
@@ -384,7 +272,7 @@ void read_avoidance_noise_data(const Reader& r, const toml::table& root, Scenari
   } else {
     r.fail(d.get("method"), "som_data.method", "must be random_poses or roaming, got \"" + method + "\"");
   }
-  s.som_data.count = r.integer(d, "som_data", "count", 1);
+  s.som_data.count = r.integer_in(d, "som_data", "count", 1, 100'000'000);
 }
 
 Rgb read_rgb(const Reader& r, const toml::table& t, std::string_view path, std::string_view key) {
@@ -500,29 +388,11 @@ Scenario build(const toml::table& root, std::string source) {
 }  // namespace
 
 Scenario parse_scenario(std::string_view text, std::string_view source_name) {
-  toml::table root;
-  try {
-    root = toml::parse(text, source_name);
-  } catch (const toml::parse_error& e) {
-    std::ostringstream msg;
-    msg << source_name << ':' << e.source().begin.line << ": (TOML syntax): " << e.description();
-    throw ScenarioError(msg.str());
-  }
-  return build(root, std::string(source_name));
+  return build(config::parse_toml_text<ScenarioError>(text, source_name), std::string(source_name));
 }
 
 Scenario load_scenario(const std::filesystem::path& file) {
-  toml::table root;
-  try {
-    root = toml::parse_file(file.string());
-  } catch (const toml::parse_error& e) {
-    std::ostringstream msg;
-    msg << file.string();
-    if (e.source().begin.line > 0) msg << ':' << e.source().begin.line;
-    msg << ": (TOML syntax): " << e.description();
-    throw ScenarioError(msg.str());
-  }
-  return build(root, file.string());
+  return build(config::parse_toml_file<ScenarioError>(file), file.string());
 }
 
 }  // namespace wmaze::world

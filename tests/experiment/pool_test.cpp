@@ -84,5 +84,28 @@ TEST(Pool, a_bad_scenario_field_is_named_with_its_file) {
   std::filesystem::remove(file);
 }
 
+
+// The pool's loader is the scenarios' validating reader: the line of the bad field, unknown keys refused, and no
+// NaN or infinity taken for a number.
+TEST(Pool, errors_name_the_line_refuse_unknown_keys_and_non_finite_numbers) {
+  const std::filesystem::path file = std::filesystem::temp_directory_path() / "wmaze_pool_test_lines.toml";
+  auto error_of = [&](const std::string& text) {
+    std::ofstream(file) << text;
+    try {
+      (void)load_pool_scenario(file);
+    } catch (const std::runtime_error& e) {
+      return std::string(e.what());
+    }
+    return std::string("(accepted)");
+  };
+  const std::string head = "[pool]\nradius_m = 1.0\n";
+  EXPECT_EQ(error_of(head + "platform_radius = 0.05\n"),
+            file.string() + ":3: pool.platform_radius: unknown key (allowed: radius_m platform_radius_m starts platforms)");
+  EXPECT_EQ(error_of(head + "platform_radius_m = nan\n"), file.string() + ":3: pool.platform_radius_m: must be a finite number, got nan");
+  EXPECT_EQ(error_of(head + "platform_radius_m = 2.0\n"), file.string() + ":3: pool.platform_radius_m: must be in [0.001, 1], got 2");
+  EXPECT_EQ(error_of("[pool]\nradius_m = \"one\"\n"), file.string() + ":2: pool.radius_m: must be a number");
+  std::filesystem::remove(file);
+}
+
 }  // namespace
 }  // namespace wmaze::experiment

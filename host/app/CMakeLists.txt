@@ -23,7 +23,7 @@ if(TARGET wmaze_experiment AND TARGET wmaze_world AND TARGET wmaze_learn)
     live_view.cpp)
   target_include_directories(wmaze_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/host ${PROJECT_SOURCE_DIR})
   target_link_libraries(wmaze_app PUBLIC wmaze_experiment wmaze_learn wmaze_world wmaze::cli nlohmann_json::nlohmann_json
-    wmaze::view PRIVATE fmt::fmt)  # plot.cpp and reproduce_nonstationary.cpp format with it
+    wmaze::view PRIVATE fmt::fmt ZLIB::ZLIB)  # fmt: plot.cpp, reproduce_nonstationary.cpp, journal.cpp; zlib: crc32
   target_compile_definitions(wmaze_app PRIVATE WMAZE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   wmaze_warnings(wmaze_app)
   # The device-driving commands (run, sim-run, devices, bench sil) over host/robot and host/io.

@@ -2,6 +2,7 @@
 // folder), an append-only log of records with a checksum each, and the trial results as exact JSON.
 #pragma once
 
+#include <chrono>
 #include <condition_variable>
 #include <cstdint>
 #include <filesystem>
@@ -37,10 +38,12 @@ void sync_filesystem(const std::filesystem::path& path);
 // Throws std::runtime_error (or nlohmann::json::exception) when the JSON is not such a record.
 [[nodiscard]] experiment::TrialResult trial_from_json(const nlohmann::json& j);
 
-// An append-only log, one record a line: "<crc32 of the payload, 8 hex digits> <payload>\n". Appends are queued
-// in memory and a writer thread writes them out in whole lines and fdatasyncs the file, round after round, so the
-// trials never wait for the disk; a kill loses at most the records of the round in flight, and a line cut short or
-// with a wrong checksum ends the valid prefix.
+// An append-only log, one record a line: "<crc32 of the payload, 8 hex digits> <payload>\n". Each append is one
+// write(2) of the whole line, done before append returns: from then on the record is in the kernel's page cache and
+// survives a kill of the process (kill -9 included). The disk is a separate matter (an OS crash or a power cut): a
+// syncer thread fdatasyncs the file at most every `sync_interval` while records are unsynced (group commit), and
+// sync() and the destructor do it at once; so such a crash loses at most the last interval's records. A line cut
+// short or with a wrong checksum ends the valid prefix.
 class JournalLog {
  public:
   // The payloads of the valid prefix of `path` (none when it does not exist). With `repair`, a torn or corrupt
@@ -48,29 +51,34 @@ class JournalLog {
   static std::vector<std::string> read_valid(const std::filesystem::path& path, bool repair,
                                              std::size_t* dropped_bytes = nullptr);
 
-  explicit JournalLog(const std::filesystem::path& path);  // opens for appending, creating it
+  // Opens for appending, creating it. A zero interval fdatasyncs after every append (on the appending thread).
+  explicit JournalLog(const std::filesystem::path& path,
+                      std::chrono::milliseconds sync_interval = std::chrono::milliseconds(1000));
   JournalLog(const JournalLog&) = delete;
   JournalLog& operator=(const JournalLog&) = delete;
-  ~JournalLog();  // writes and syncs what is queued
+  ~JournalLog();  // fdatasyncs what is unsynced
 
-  // Queues one record (payload without newlines); throws std::runtime_error when an earlier write failed.
+  // Writes one record (payload without newlines); throws std::runtime_error when the write or an earlier
+  // fdatasync failed.
   void append(std::string_view payload);
-  // Returns once every record appended so far is written and fdatasync'd.
+  // Returns once every record appended so far is fdatasync'd.
   void sync();
 
  private:
-  void write_loop();
+  void sync_loop();
+  void sync_upto(std::unique_lock<std::mutex>& lock);  // called with the lock held; fdatasyncs without it
   std::filesystem::path path_;
+  std::chrono::milliseconds interval_;
   int fd_ = -1;
   std::mutex mutex_;
   std::condition_variable wake_;
+  std::uint64_t written_ = 0;  // records written
+  std::uint64_t synced_ = 0;   // records known on the disk
+  bool syncing_ = false;       // an fdatasync is running (without the lock)
   std::condition_variable synced_cv_;
-  std::string queue_;
-  std::uint64_t queued_ = 0;
-  std::uint64_t synced_ = 0;
   std::string error_;
   bool closing_ = false;
-  std::thread writer_;
+  std::thread syncer_;
 };
 
 }  // namespace wmaze::app

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
@@ -13,6 +14,7 @@
 #include <mutex>
 #include <thread>
 
+#include "cli/number_options.hpp"
 #include "cli/numbers.hpp"
 #include "cli/version.hpp"
 #include "journal.hpp"
@@ -197,7 +199,8 @@ std::string first_difference(const nlohmann::json& folder, const nlohmann::json&
 }
 
 // The command line as given, without the options that name this process's folder and slice (a resumed or merged
-// run gives its own), for wmaze merge to run the command again on the merged journal.
+// run gives its own) and --sync-interval (no result depends on it), for wmaze merge to run the command again on
+// the merged journal.
 nlohmann::json recorded_argv() {
   nlohmann::json argv = nlohmann::json::array();
   std::string cmdline;
@@ -216,14 +219,17 @@ nlohmann::json recorded_argv() {
   for (std::size_t i = 1; i < args.size(); ++i) {
     const std::string& a = args[i];
     bool skip_value = false;
-    for (const char* opt : {"--out", "--resume", "--shard"}) {
+    for (const char* opt : {"--out", "--resume", "--shard", "--sync-interval"}) {
       if (a == opt) skip_value = true;
     }
     if (skip_value) {
       ++i;
       continue;
     }
-    if (a.starts_with("--out=") || a.starts_with("--resume=") || a.starts_with("--shard=")) continue;
+    if (a.starts_with("--out=") || a.starts_with("--resume=") || a.starts_with("--shard=") ||
+        a.starts_with("--sync-interval=")) {
+      continue;
+    }
     argv.push_back(a);
   }
   return argv;
@@ -239,6 +245,13 @@ void add_journal_options(CLI::App& cmd, JournalOptions& j) {
                  "Run the slice K of N of the trials (K/N, 1-based), or 'slurm' for SLURM_ARRAY_TASK_ID/COUNT; "
                  "join the slices with wmaze merge")
       ->type_name("K/N");
+  cmd.add_option("--sync-interval", j.sync_interval_s,
+                 "Seconds between the journal's fdatasyncs at most (every trial is written at once and survives a "
+                 "kill; this bounds what an OS crash or a power cut loses); 0: after every trial")
+      ->check(cli::range(0.0, 3600.0))
+      ->default_val(j.sync_interval_s);
+  cmd.add_flag_callback("--no-journal", [&j] { j.enabled = false; },
+               "No journal: the results are written at the end only (no --resume, no --shard)");
 }
 
 Shard parse_shard(const std::string& spec) {
@@ -348,7 +361,7 @@ TrialEngine::TrialEngine(fs::path folder, JournalOptions options, std::string co
     : folder_(std::move(folder)), options_(std::move(options)), command_(std::move(command)),
       shard_(parse_shard(options_.shard)), started_utc_(utc_now()) {
   if (!options_.enabled) {
-    if (!options_.resume.empty() || sharded()) throw UsageError("--resume and --shard need the journal");
+    if (!options_.resume.empty() || sharded()) throw UsageError("--no-journal: not with --resume or --shard (they need the journal)");
     return;
   }
   const fs::path command_file = journal_files::command(folder_);
@@ -405,7 +418,13 @@ void TrialEngine::write_status(const std::string& status, const std::string& not
                       {"started_utc", started_utc_},
                       {"updated_utc", utc_now()}};
   if (!note.empty()) s["note"] = note;
-  write_file_durably(journal_files::status(folder_), s.dump(2) + "\n");
+  // "running" is a progress note (a resume reads what is done from the journal, and copes with a lost status), so
+  // it is not waited for; the end of a run, partial or complete, is.
+  if (status == "running") {
+    write_file_atomically(journal_files::status(folder_), s.dump(2) + "\n");
+  } else {
+    write_file_durably(journal_files::status(folder_), s.dump(2) + "\n");
+  }
 }
 
 void TrialEngine::finish() {
@@ -474,7 +493,8 @@ std::optional<std::vector<RunResult>> TrialEngine::run(const std::string& stage,
       std::fprintf(stderr, "wmaze: %s: cut %zu bytes of a record the stopped run did not finish\n",
                    log_file.string().c_str(), dropped);
     }
-    log = std::make_unique<JournalLog>(log_file);
+    log = std::make_unique<JournalLog>(
+        log_file, std::chrono::milliseconds(std::llround(1000.0 * options_.sync_interval_s)));
   }
   std::vector<Unit> todo;
   std::int64_t shard_units = 0;

@@ -25,7 +25,10 @@ namespace wmaze::app {
 struct JournalOptions {
   std::string resume;  // --resume FOLDER
   std::string shard;   // --shard K/N, or "slurm" (SLURM_ARRAY_TASK_ID / SLURM_ARRAY_TASK_COUNT)
-  bool enabled = true;  // false: no journal at all (the overhead benchmark); --resume and --shard need one
+  bool enabled = true;  // false (--no-journal): results written at the end only; --resume and --shard need one
+  // How often the journal is fdatasync'd at most (the records are written at once either way); 0: after every
+  // trial. What an OS crash or a power cut can cost, never a killed process (docs/cluster.md §2).
+  double sync_interval_s = 1.0;
 };
 void add_journal_options(CLI::App& cmd, JournalOptions& j);
 

@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -155,6 +156,32 @@ TEST_F(Cluster, killed_with_sigkill_again_and_again_and_resumed_gives_the_same_b
   EXPECT_GE(kills, 2) << "the run ended before it could be killed twice: make it longer";
   expect_same_results(run_dir, dir_ / "single", kCells);
   EXPECT_NE(text_of(run_dir / "journal" / "status.json").find("\"complete\""), std::string::npos);
+}
+
+// The progress line says "trials K/48": a kill -9 at once must find at least K records in the journal (each is
+// written before it is counted, not queued), and the resume must still give the uninterrupted run's bytes. With
+// the journal's group commit of an hour, no record is on the disk yet: the page cache alone must keep them.
+TEST_F(Cluster, every_trial_the_progress_reports_is_in_the_journal_at_a_kill_9) {
+  const fs::path run_dir = dir_ / "reported";
+  const fs::path log = run_dir / "journal" / "cells.log";
+  const fs::path out = dir_ / "reported.log";
+  const pid_t pid = spawn(with(sweep_args(dir_ / "cache"), {"--out", run_dir.string(), "--sync-interval", "3600"}), out);
+  long reported = 0;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (reported == 0 && std::chrono::steady_clock::now() < deadline) {
+    const std::string text = text_of(out);
+    for (std::size_t at = text.find("trials "); at != std::string::npos; at = text.find("trials ", at + 1)) {
+      reported = std::max(reported, std::strtol(text.c_str() + at + 7, nullptr, 10));
+    }
+    if (reported == 0) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  ::kill(pid, SIGKILL);
+  ASSERT_EQ(wait_for(pid), 128 + SIGKILL) << "the run ended before the kill: " << text_of(out);
+  ASSERT_GT(reported, 0) << text_of(out);
+  std::printf("  the progress said %ld trials; after kill -9 the journal held %zu\n", reported, lines_of(log));
+  EXPECT_GE(static_cast<long>(lines_of(log)), reported) << text_of(out);
+  ASSERT_EQ(run(with(sweep_args(dir_ / "cache"), {"--resume", run_dir.string(), "--quiet"}), out), 0) << text_of(out);
+  expect_same_results(run_dir, dir_ / "single", kCells);
 }
 
 // SIGINT: the running trials finish, the folder says partial, exit 130; SIGTERM likewise (143); resume completes.

@@ -1,8 +1,11 @@
 // The journal's pieces: the checksum, the valid prefix of a torn or corrupt log, exact records, durable files.
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <bit>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -68,6 +71,50 @@ TEST(Journal, a_torn_or_corrupt_tail_ends_the_valid_prefix_and_is_cut_on_repair)
   fs::remove_all(dir);
 }
 
+
+// kill -9 right after append returned, long before the next group commit: every record is in the file (the page
+// cache keeps it for the next reader), whole and with its checksum. A journal that queued its records for a
+// writer thread, or buffered them in the process, would lose the last ones here.
+TEST(Journal, a_record_survives_kill_9_right_after_append_returns) {
+  const fs::path dir = scratch("kill9");
+  const fs::path log = dir / "cells.log";
+  constexpr int kRecords = 40;
+  std::string big(20000, 'x');  // as large as a trial of many episodes
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    app::JournalLog j(log, std::chrono::milliseconds(60000));  // no fdatasync before the kill
+    for (int k = 0; k < kRecords; ++k) {
+      j.append("{\"k\":" + std::to_string(k) + (k % 2 == 1 ? ",\"pad\":\"" + big + "\"}" : "}"));
+    }
+    ::kill(::getpid(), SIGKILL);
+    ::_exit(0);  // not reached
+  }
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL);
+  std::size_t dropped = 1;
+  const std::vector<std::string> ok = app::JournalLog::read_valid(log, false, &dropped);
+  ASSERT_EQ(ok.size(), static_cast<std::size_t>(kRecords));
+  EXPECT_EQ(dropped, 0U);
+  EXPECT_EQ(ok.back().substr(0, 8), "{\"k\":39,");
+  fs::remove_all(dir);
+}
+
+// With no interval every append is fdatasync'd before it returns; sync() with nothing new returns at once.
+TEST(Journal, a_zero_sync_interval_syncs_every_record_and_sync_is_idempotent) {
+  const fs::path dir = scratch("sync0");
+  const fs::path log = dir / "cells.log";
+  {
+    app::JournalLog j(log, std::chrono::milliseconds(0));
+    j.append("{\"a\":1}");
+    j.sync();
+    j.sync();
+    j.append("{\"b\":2}");
+  }
+  EXPECT_EQ(app::JournalLog::read_valid(log, false).size(), 2U);
+  fs::remove_all(dir);
+}
 TEST(Journal, a_trial_round_trips_exactly_including_nan_goals_and_the_last_bit) {
   experiment::TrialResult t;
   experiment::EpisodeRecord e;

@@ -6,12 +6,11 @@ if(TARGET wmaze_app)
   wmaze_warnings(bench_loop)
 endif()
 
-# bench_journal: the journal's cost on a sweep, with and without it alternately in one run (docs/performance.md).
-if(TARGET wmaze_app)
+# bench_journal: the journal's cost on the `wmaze sweep` command, with and without it alternately in one run
+# (docs/performance.md).
+if(TARGET wmaze)
   add_executable(bench_journal bench_journal.cpp)
-  target_link_libraries(bench_journal PRIVATE wmaze_app)
+  target_compile_definitions(bench_journal PRIVATE WMAZE_PROGRAM="$<TARGET_FILE:wmaze>")
+  add_dependencies(bench_journal wmaze)
   wmaze_warnings(bench_journal)
-  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-    target_compile_options(bench_journal PRIVATE -Wno-restrict)
-  endif()
 endif()

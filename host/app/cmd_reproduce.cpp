@@ -305,18 +305,30 @@ int reproduce(const ReproduceArgs& a) {
   if (a.id.empty()) throw UsageError("reproduce: name an experiment or a group (--list shows them)");
   std::vector<std::string> ids = experiments_of(a.id);
   if (ids.empty()) throw UsageError("reproduce: " + unknown_experiment(a.id));
-  if (a.id == "lab") {
+  if (a.id == "lab" || is_lab_experiment(a.id)) {
+    if (a.sil && (!a.journal.resume.empty() || !a.journal.shard.empty())) {
+      throw UsageError("--sil: the trials over the SIL links run one after another in one wmaze-sim process, outside "
+                       "the journal; --resume and --shard are for the runs without --sil");
+    }
+    const std::filesystem::path folder = journaled_folder(a.journal, a.out, "reproduce-" + a.id);
+    TrialEngine engine(folder, a.journal, "reproduce");
     int code = 0;
-    for (const std::string& id : ids) code = std::max(code, reproduce_lab(id, a.trials, a.base, a.out.empty() ? a.out : a.out + "/" + id, a.sil));
+    for (const std::string& id : ids) {
+      code = std::max(code, reproduce_lab(id, a.trials, a.base, a.id == "lab" ? folder / id : folder, a.sil, engine));
+    }
+    engine.finish();
+    if (engine.sharded()) {
+      std::printf("shard %s done: its trials are in %s; join the shards with wmaze merge\n",
+                  engine.shard().text().c_str(), folder.string().c_str());
+    }
     return code;
   }
-  if (is_lab_experiment(a.id)) return reproduce_lab(a.id, a.trials, a.base, a.out, a.sil);
   if (a.sil) throw UsageError("--sil: only for lab-single-corner and lab-four-corner");
   if (!a.journal.resume.empty() || !a.journal.shard.empty()) {
     for (const std::string& id : ids) {
-      if (is_nonstationary_id(id)) {
-        throw UsageError("reproduce " + a.id + ": --resume and --shard cover the stationary experiments (sweep-som8, "
-                         "sweep-som20, start-noise, constant-reward, place-cells), not " + id);
+      if (is_models_id(id)) {
+        throw UsageError("reproduce " + a.id + ": --resume and --shard cover the stationary, moving-platform and lab "
+                         "experiments, not " + id + " (the models' runs are not journaled)");
       }
     }
   }
@@ -379,7 +391,7 @@ int reproduce(const ReproduceArgs& a) {
     } else if (is_models_id(id)) {
       all.push_back(reproduce_models(id, a.trials, a.base, scenario, folder));
     } else if (is_nonstationary_id(id)) {
-      all.push_back(reproduce_nonstationary(id, a.trials, a.base, scenario, folder));
+      all.push_back(reproduce_nonstationary(id, a.trials, a.base, scenario, folder, runner.engine()));
     } else {
       throw UsageError("reproduce: " + unknown_experiment(id));
     }

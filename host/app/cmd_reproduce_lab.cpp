@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "experiment/results.hpp"
+#include "journal.hpp"
 #ifdef WMAZE_HAS_DEVICES
 #include "device_run.hpp"
 #include "sim_process.hpp"
@@ -18,6 +19,7 @@
 #include "report.hpp"
 #include "sim/world/kinematics.hpp"
 #include "sim_robot.hpp"
+#include "trial_engine.hpp"
 #include "vision/vision_config.hpp"
 #include "vision_app.hpp"
 
@@ -43,24 +45,52 @@ struct Variant {
   RunResult result;
 };
 
-RunResult run_rendered(const RunOptions& o, const Prepared& p, bool single_corner, const vision::VisionConfig& vcfg,
-                       const experiment::ProgressFn& progress) {
-  RunResult r;
-  r.config = make_config(o, p);
+// The config of the experiment's trials (the single corner: its first start only).
+experiment::ExperimentConfig lab_config(const RunOptions& o, const Prepared& p, bool single_corner) {
+  experiment::ExperimentConfig c = make_config(o, p);
   if (single_corner) {
-    r.config.training_starts.starts.resize(1);
-    r.config.evaluation_starts.starts.resize(1);
+    c.training_starts.starts.resize(1);
+    c.evaluation_starts.starts.resize(1);
   }
-  const world::Scenario& s = p.scenario.scenario;
-  const experiment::RobotFactory factory = [&s, &vcfg, seed = o.seed](int trial) -> std::unique_ptr<experiment::Robot> {
-    return std::make_unique<RenderedCameraRobot>(
-        s, vcfg, learn::split_seed(seed, static_cast<std::uint64_t>(trial), learn::Stream::sensor_noise));
-  };
-  r.result = experiment::run_experiment(r.config, factory, p.state_function(), progress);
+  return c;
+}
+
+RunResult run_result(const experiment::ExperimentConfig& config, experiment::ExperimentResult result) {
+  RunResult r;
+  r.config = config;
+  r.result = std::move(result);
   r.untrained = experiment::summarise(r.result, experiment::Phase::untrained);
   r.training = experiment::summarise(r.result, experiment::Phase::training);
   r.evaluation = experiment::summarise(r.result, experiment::Phase::evaluation);
   return r;
+}
+
+// A journal cell of the experiment: what its results depend on besides the config.
+nlohmann::json lab_identity(const RunOptions& o, const Prepared& p, const std::string& robot) {
+  return {{"robot", robot}, {"run_options", run_options_json(o)}, {"scenario_crc32", crc32_hex(p.scenario.text)}};
+}
+
+ExperimentCell rendered_cell(const RunOptions& o, const Prepared& p, bool single_corner,
+                             const vision::VisionConfig& vcfg, const std::string& vision_text) {
+  const world::Scenario& s = p.scenario.scenario;
+  ExperimentCell c{lab_config(o, p, single_corner),
+                   [&s, &vcfg, seed = o.seed](int trial) -> std::unique_ptr<experiment::Robot> {
+                     return std::make_unique<RenderedCameraRobot>(
+                         s, vcfg, learn::split_seed(seed, static_cast<std::uint64_t>(trial), learn::Stream::sensor_noise));
+                   },
+                   p.state_function(), lab_identity(o, p, "rendered-cameras")};
+  c.identity["vision_config_crc32"] = crc32_hex(vision_text);
+  return c;
+}
+
+ExperimentCell blob_finder_cell(const RunOptions& o, const Prepared& p, bool single_corner) {
+  const world::Scenario& s = p.scenario.scenario;
+  return {lab_config(o, p, single_corner),
+          [&s, seed = o.seed](int trial) -> std::unique_ptr<experiment::Robot> {
+            return std::make_unique<SimRobot>(
+                s, learn::split_seed(seed, static_cast<std::uint64_t>(trial), learn::Stream::sensor_noise));
+          },
+          p.state_function(), lab_identity(o, p, "sim")};
 }
 
 #ifdef WMAZE_HAS_DEVICES
@@ -90,24 +120,6 @@ std::int64_t frames_of(const experiment::ExperimentResult& r, int cameras) {
   return n * cameras;
 }
 
-RunResult run_blob_finder(const RunOptions& o, const Prepared& p, bool single_corner) {
-  RunResult r;
-  r.config = make_config(o, p);
-  if (single_corner) {
-    r.config.training_starts.starts.resize(1);
-    r.config.evaluation_starts.starts.resize(1);
-  }
-  const world::Scenario& s = p.scenario.scenario;
-  const experiment::RobotFactory factory = [&s, seed = o.seed](int trial) -> std::unique_ptr<experiment::Robot> {
-    return std::make_unique<SimRobot>(s, learn::split_seed(seed, static_cast<std::uint64_t>(trial), learn::Stream::sensor_noise));
-  };
-  r.result = experiment::run_experiment(r.config, factory, p.state_function());
-  r.untrained = experiment::summarise(r.result, experiment::Phase::untrained);
-  r.training = experiment::summarise(r.result, experiment::Phase::training);
-  r.evaluation = experiment::summarise(r.result, experiment::Phase::evaluation);
-  return r;
-}
-
 std::string per_forty(const experiment::PhaseSummary& s) {
   char buf[48];
   std::snprintf(buf, sizeof buf, "%.1f/40", s.episodes > 0 ? 40.0 * s.not_found / s.episodes : 0.0);
@@ -117,14 +129,14 @@ std::string per_forty(const experiment::PhaseSummary& s) {
 // The level of a robot that learns nothing: every move uniformly random (epsilon 1, alpha 0), the same starts,
 // start errors, avoidance and move limit, counted over the training phase (evaluation turns exploration off).
 // Perception plays no part, so the blob-finder robot stands in for the cameras.
-RunResult run_random_walk(const RunOptions& base, const Prepared& p, bool single_corner, int episodes_per_trial) {
+RunOptions random_walk_options(const RunOptions& base, int episodes_per_trial) {
   RunOptions o = base;
   o.alpha = 0.0;
   o.epsilon = 1.0;
   o.training = episodes_per_trial;
   o.evaluation = 1;
   o.untrained = false;
-  return run_blob_finder(o, p, single_corner);
+  return o;
 }
 
 // The floor over the starts the experiment uses (the first only for the single corner).
@@ -139,7 +151,8 @@ std::string floor_of(const world::Scenario& s, bool single_corner) {
 
 bool is_lab_experiment(const std::string& id) { return id == "lab-single-corner" || id == "lab-four-corner"; }
 
-int reproduce_lab(const std::string& id, int trials, const RunOptions& base, const std::string& out, bool sil) {
+int reproduce_lab(const std::string& id, int trials, const RunOptions& base, const std::filesystem::path& folder,
+                  bool sil, TrialEngine& engine) {
   const bool single = id == "lab-single-corner";
 #ifndef WMAZE_HAS_DEVICES
   if (sil) throw UsageError("--sil: this build has no device clients (host/robot)");
@@ -157,10 +170,10 @@ int reproduce_lab(const std::string& id, int trials, const RunOptions& base, con
   const world::Scenario& s = scenario.scenario;
   const std::filesystem::path shipped = shipped_file("scenarios/vision/lab.toml");
   const vision::VisionConfig vcfg = shipped.empty() ? vision::default_vision_config() : vision::load_vision_config(shipped);
+  const std::string vision_text = shipped.empty() ? std::string("default") : read_file(shipped);
   if (vcfg.bins_per_camera() * static_cast<int>(s.cameras.size()) != s.perception_size()) {
     throw UsageError("reproduce " + id + ": the vision config's bins do not match the scenario's panels");
   }
-  const std::filesystem::path folder = run_folder(out, "reproduce-" + id);
   const auto t0 = std::chrono::steady_clock::now();
   const Prepared p = prepare(o, scenario);
   const ThesisRow thesis = single ? kTable41 : kTable42;
@@ -175,18 +188,23 @@ int reproduce_lab(const std::string& id, int trials, const RunOptions& base, con
   std::printf("  perception: two rendered 640x480 wide-angle cameras -> undistort -> panel pipeline -> 36-D vector "
               "(vision config %s); SOM %dx%d on the scenario's roaming vectors\n",
               vcfg.source.c_str(), o.som_size, o.som_size);
-  const std::int64_t total = static_cast<std::int64_t>(o.trials) * (o.training + 2 * o.evaluation);
-  ProgressBar bar("  " + id + " (rendered cameras)");
+  // The rendered cameras, then the blob finder and the random walk: two stages of the journal.
   std::vector<Variant> variants;
   const auto r0 = std::chrono::steady_clock::now();
-  variants.push_back({"rendered cameras + pipeline",
-                      run_rendered(o, p, single, vcfg, [&](const experiment::Progress& pr) { bar.update(pr.episodes_done, total); })});
-  bar.finish();
+  const std::vector<ExperimentCell> rendered{rendered_cell(o, p, single, vcfg, vision_text)};
+  const auto rendered_results = engine.run_experiments(id + ".rendered", rendered, "  " + id + " (rendered cameras)");
   const double rendered_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - r0).count();
+  constexpr int kRandomWalkEpisodes = 400;
+  const std::vector<ExperimentCell> plain{blob_finder_cell(o, p, single),
+                                          blob_finder_cell(random_walk_options(o, kRandomWalkEpisodes), p, single)};
+  const auto plain_results = engine.run_experiments(id + ".blob-finder", plain, "  " + id + " (blob finder, random walk)");
+  if (!rendered_results || !plain_results) return 0;  // a shard: its trials are in the journal
+  variants.push_back({"rendered cameras + pipeline", run_result(rendered[0].config, (*rendered_results)[0])});
   const std::int64_t frames = frames_of(variants[0].result.result, static_cast<int>(s.cameras.size()));
   std::string sil_line;
 #ifdef WMAZE_HAS_DEVICES
   if (sil) {
+    const std::int64_t total = static_cast<std::int64_t>(o.trials) * (o.training + 2 * o.evaluation);
     ProgressBar sil_bar("  " + id + " (over the SIL links)");
     const auto s0 = std::chrono::steady_clock::now();
     const DeviceRunResult d = run_over_sil(o, p, single, [&](const experiment::Progress& pr) { sil_bar.update(pr.episodes_done, total); });
@@ -201,14 +219,12 @@ int reproduce_lab(const std::string& id, int trials, const RunOptions& base, con
     variants.push_back({"rendered cameras over the SIL links", d.run});
   }
 #endif
-  variants.push_back({"blob finder (same robot, no images)", run_blob_finder(o, p, single)});
-  constexpr int kRandomWalkEpisodes = 400;
-  const RunResult walk = run_random_walk(o, p, single, kRandomWalkEpisodes);
-  experiment::write_run_folder(folder / "rendered", variants[0].result.config, variants[0].result.result, run_extra(o, p));
+  variants.push_back({"blob finder (same robot, no images)", run_result(plain[0].config, (*plain_results)[0])});
+  const RunResult walk = run_result(plain[1].config, (*plain_results)[1]);
+  TrialEngine::write_results(folder / "rendered", variants[0].result, run_extra(o, p));
   for (std::size_t v = 1; v < variants.size(); ++v) {
     const bool over_sil = variants[v].label.find("SIL") != std::string::npos;
-    experiment::write_run_folder(folder / (over_sil ? "sil" : "blob-finder"), variants[v].result.config, variants[v].result.result,
-                                 run_extra(o, p));
+    TrialEngine::write_results(folder / (over_sil ? "sil" : "blob-finder"), variants[v].result, run_extra(o, p));
   }
 
   std::printf("\n  %-38s %-24s %-10s   %-24s %-10s\n", "mean moves per evaluation episode", "before training", "not found",

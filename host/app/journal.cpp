@@ -90,6 +90,12 @@ std::uint32_t crc32(std::string_view bytes) {
   return static_cast<std::uint32_t>(c);
 }
 
+std::string crc32_hex(std::string_view bytes) {
+  char hex[16];
+  std::snprintf(hex, sizeof hex, "%08x", crc32(bytes));
+  return hex;
+}
+
 namespace {
 void replace_file(const std::filesystem::path& path, const std::string& text, bool durable) {
   const std::filesystem::path tmp = path.string() + ".tmp" + std::to_string(::getpid());

@@ -19,6 +19,8 @@ namespace wmaze::app {
 
 // CRC-32 (the IEEE 802.3 polynomial, reflected, as zlib computes it).
 [[nodiscard]] std::uint32_t crc32(std::string_view bytes);
+// The same as 8 hex digits.
+[[nodiscard]] std::string crc32_hex(std::string_view bytes);
 
 // Replaces `path` by `text`: a reader (or a run killed at any point) sees the old file or the whole new one.
 // Throws std::runtime_error naming the file.

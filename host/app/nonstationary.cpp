@@ -5,8 +5,12 @@
 #include <fstream>
 #include <stdexcept>
 
+#include <fmt/format.h>
+
+#include "journal.hpp"
 #include "progress.hpp"
 #include "sim_robot.hpp"
+#include "trial_engine.hpp"
 
 namespace wmaze::app {
 
@@ -77,8 +81,9 @@ experiment::PhaseSummary summarise_range(const experiment::ExperimentResult& r, 
   return *experiment::summarise(sub, experiment::Phase::training);
 }
 
-NsRunner::NsRunner(const RunOptions& base, const LoadedScenario& scenario)
-    : base_(base), prepared_(prepare(base, scenario)) {}
+NsRunner::NsRunner(const RunOptions& base, const LoadedScenario& scenario, TrialEngine* engine,
+                   std::string stage_prefix)
+    : base_(base), prepared_(prepare(base, scenario)), engine_(engine), stage_prefix_(std::move(stage_prefix)) {}
 
 experiment::ExperimentConfig NsRunner::config_for(int trials, int episodes) const {
   RunOptions o = base_;
@@ -90,36 +95,59 @@ experiment::ExperimentConfig NsRunner::config_for(int trials, int episodes) cons
   return make_config(o, prepared_);
 }
 
-experiment::ExperimentResult NsRunner::run_config(const experiment::ExperimentConfig& c, const std::string& what) {
+std::optional<experiment::ExperimentResult> NsRunner::run_config(const experiment::ExperimentConfig& c,
+                                                                 const std::string& stage, const std::string& what) {
   const world::Scenario& s = prepared_.scenario.scenario;
   const std::uint64_t seed = base_.seed;
   const experiment::RobotFactory factory = [&s, seed](int trial) -> std::unique_ptr<experiment::Robot> {
     return std::make_unique<SimRobot>(
         s, learn::split_seed(seed, static_cast<std::uint64_t>(trial), learn::Stream::sensor_noise));
   };
+  if (engine_ != nullptr) {
+    ExperimentCell cell{c, factory, prepared_.state_function(),
+                        {{"robot", "sim"},
+                         {"run_options", run_options_json(base_)},
+                         {"scenario_crc32", crc32_hex(prepared_.scenario.text)}}};
+    auto results = engine_->run_experiments(stage_prefix_ + stage, {cell}, "  " + what);
+    if (!results) return std::nullopt;
+    return std::move(results->front());
+  }
   ProgressBar bar("  " + what);
   return experiment::run_experiment(c, factory, prepared_.state_function(),
                                     [&](const experiment::Progress& p) { bar.update(p.episodes_done, p.episodes_total); });
 }
 
-const Baseline& NsRunner::baseline(const GoalPhase& goal, int trials) {
+const Baseline* NsRunner::baseline(const GoalPhase& goal, int trials) {
   const auto key = std::make_tuple(goal.x_m, goal.y_m, goal.episodes, trials);
   auto it = baselines_.find(key);
-  if (it != baselines_.end()) return it->second;
+  if (it != baselines_.end()) return it->second ? &*it->second : nullptr;
   Baseline b;
   b.goal = goal;
   b.config = config_for(trials, goal.episodes);
   b.config.goal_schedule = {{0, goal.x_m, goal.y_m}};
-  b.result = run_config(b.config, "baseline");
+  std::optional<experiment::ExperimentResult> r =
+      run_config(b.config, fmt::format("baseline-at-{:g}_{:g}-{}ep-{}trials", goal.x_m, goal.y_m, goal.episodes, trials),
+                 "baseline");
+  if (!r) {
+    baselines_.emplace(key, std::nullopt);
+    return nullptr;
+  }
+  b.result = std::move(*r);
   const int n = std::min(100, goal.episodes);
   b.last100 = summarise_range(b.result, goal.episodes - n, n);
   b.curve = mean_training_curve(b.result);
   b.learning_episodes =
       episodes_to_reach(b.curve, 0, goal.episodes, b.last100.mean_moves, kRecoveryRatio, kRecoveryWindow);
-  return baselines_.emplace(key, std::move(b)).first->second;
+  return &*baselines_.emplace(key, std::move(b)).first->second;
 }
 
 NsResult NsRunner::run(const NsSpec& spec) {
+  std::optional<NsResult> r = try_run(spec);
+  if (!r) throw std::logic_error("NsRunner::run: " + spec.slug + ": this process runs a shard of the trials only");
+  return std::move(*r);
+}
+
+std::optional<NsResult> NsRunner::try_run(const NsSpec& spec) {
   NsResult r;
   r.spec = spec;
   int total = 0;
@@ -138,21 +166,30 @@ NsResult NsRunner::run(const NsSpec& spec) {
     }
     first += g.episodes;
   }
-  r.result = run_config(r.config, spec.slug);
-  r.curve = mean_training_curve(r.result);
+  std::optional<experiment::ExperimentResult> learner = run_config(r.config, spec.slug, spec.slug);
+  bool complete = learner.has_value();
+  if (learner) {
+    r.result = std::move(*learner);
+    r.curve = mean_training_curve(r.result);
+  }
   first = 0;
   for (const GoalPhase& g : spec.phases) {
     NsPhase p;
     p.goal = g;
     p.first_episode = first;
-    const int n = std::min(100, g.episodes);
-    p.last100 = summarise_range(r.result, first + g.episodes - n, n);
-    p.baseline = &baseline(g, spec.trials);
-    p.recovery_episodes =
-        episodes_to_reach(r.curve, first, g.episodes, p.baseline->last100.mean_moves, kRecoveryRatio, kRecoveryWindow);
-    r.phases.push_back(p);
+    p.baseline = baseline(g, spec.trials);
     first += g.episodes;
+    if (p.baseline == nullptr || !complete) {
+      complete = false;
+      continue;
+    }
+    const int n = std::min(100, g.episodes);
+    p.last100 = summarise_range(r.result, p.first_episode + g.episodes - n, n);
+    p.recovery_episodes = episodes_to_reach(r.curve, p.first_episode, g.episodes, p.baseline->last100.mean_moves,
+                                            kRecoveryRatio, kRecoveryWindow);
+    r.phases.push_back(p);
   }
+  if (!complete) return std::nullopt;
   return r;
 }
 
@@ -160,7 +197,16 @@ void NsRunner::write(const std::filesystem::path& folder, const NsResult& r) {
   const std::filesystem::path dir = folder / r.spec.slug;
   nlohmann::json extra = run_extra(base_, prepared_);
   extra["experiment"] = {{"slug", r.spec.slug}, {"label", r.spec.label}};
-  experiment::write_run_folder(dir, r.config, r.result, extra);
+  // Journaled runs are written again by a resume; the others refuse to overwrite a folder.
+  const auto write_folder = [this](const std::filesystem::path& f, const experiment::ExperimentConfig& c,
+                                   const experiment::ExperimentResult& res, const nlohmann::json& x) {
+    if (engine_ != nullptr) {
+      TrialEngine::write_results(f, c, res, x);
+    } else {
+      experiment::write_run_folder(f, c, res, x);
+    }
+  };
+  write_folder(dir, r.config, r.result, extra);
   nlohmann::json phases = nlohmann::json::array();
   // The baselines numbered in the order of the phases that first use them (not by address: the same seed must name
   // the same folders in every build and run).
@@ -178,7 +224,7 @@ void NsRunner::write(const std::filesystem::path& folder, const NsResult& r) {
     nlohmann::json bx = run_extra(base_, prepared_);
     bx["baseline"] = {{"goal", {b->goal.x_m, b->goal.y_m}}, {"episodes", b->goal.episodes}, {"offsets", offs},
                       {"learning_episodes", b->learning_episodes}};
-    experiment::write_run_folder(dir / name, b->config, b->result, bx);
+    write_folder(dir / name, b->config, b->result, bx);
   }
   for (const NsPhase& p : r.phases) {
     phases.push_back({{"goal", {p.goal.x_m, p.goal.y_m}},

@@ -67,25 +67,35 @@ struct NsResult {
   std::vector<double> curve;  // trial-mean moves per training episode
 };
 
-// Runs the experiments of one reproduce id: SOM prepared once, baselines shared by (goal, length, trials).
+class TrialEngine;
+
+// Runs the experiments of one reproduce id: SOM prepared once, baselines shared by (goal, length, trials). With an
+// engine, every run (the learner of a spec, each baseline) is a stage of its journal, named `stage_prefix` + the
+// run's name, so that it can be resumed and sharded.
 class NsRunner {
  public:
-  NsRunner(const RunOptions& base, const LoadedScenario& scenario);
+  NsRunner(const RunOptions& base, const LoadedScenario& scenario, TrialEngine* engine = nullptr,
+           std::string stage_prefix = "");
 
-  NsResult run(const NsSpec& spec);
+  // The learner and its baselines; nullopt when the engine runs a shard (every stage of the spec is run anyway).
+  std::optional<NsResult> try_run(const NsSpec& spec);
+  NsResult run(const NsSpec& spec);  // throws std::logic_error for a shard
   [[nodiscard]] const Prepared& prepared() const { return prepared_; }
   [[nodiscard]] const RunOptions& options() const { return base_; }
   // Writes folder/<slug>/ (the learner's run folder, phases.json, baseline-<k>/ run folders).
   void write(const std::filesystem::path& folder, const NsResult& r);
 
  private:
-  const Baseline& baseline(const GoalPhase& goal, int trials);
-  experiment::ExperimentResult run_config(const experiment::ExperimentConfig& c, const std::string& what);
+  const Baseline* baseline(const GoalPhase& goal, int trials);  // nullptr for a shard
+  std::optional<experiment::ExperimentResult> run_config(const experiment::ExperimentConfig& c,
+                                                         const std::string& stage, const std::string& what);
   [[nodiscard]] experiment::ExperimentConfig config_for(int trials, int episodes) const;
 
   RunOptions base_;
   Prepared prepared_;
-  std::map<std::tuple<double, double, int, int>, Baseline> baselines_;
+  TrialEngine* engine_;
+  std::string stage_prefix_;
+  std::map<std::tuple<double, double, int, int>, std::optional<Baseline>> baselines_;
 };
 
 // Trial-mean moves per training episode, and a trailing moving average (window w, partial at the start).

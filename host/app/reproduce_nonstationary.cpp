@@ -9,11 +9,13 @@
 #include <fstream>
 
 #include "experiment/results.hpp"
+#include "journal.hpp"
 #include "nonstationary.hpp"
 #include "plot.hpp"
 #include "progress.hpp"
 #include "report.hpp"
 #include "sim_robot.hpp"
+#include "trial_engine.hpp"
 
 namespace wmaze::app {
 
@@ -84,18 +86,37 @@ bool not_above(const experiment::PhaseSummary& a, const experiment::PhaseSummary
   return !ci_above(interval(a), interval(b));
 }
 
+// Thrown when the engine runs a shard: the id's stages have run (this shard's trials of them), nothing to print.
+struct ShardPart {};
+
 struct Context {
   NsRunner& runner;
   std::filesystem::path folder;  // folder/<id>
   int trials;                    // 0: the thesis' count
   nlohmann::json runs = nlohmann::json::array();
+  // Runs every spec (each with its baselines) before any is printed, so that a shard runs all of them.
+  std::vector<NsResult> go_all(std::vector<NsSpec> specs, int thesis_trials) {
+    std::vector<std::optional<NsResult>> got;
+    bool complete = true;
+    for (NsSpec& spec : specs) {
+      spec.trials = trials > 0 ? trials : thesis_trials;
+      got.push_back(runner.try_run(spec));
+      complete = complete && got.back().has_value();
+    }
+    if (!complete) throw ShardPart{};
+    std::vector<NsResult> out;
+    for (std::optional<NsResult>& r : got) {
+      runner.write(folder, *r);
+      print_phases(*r);
+      runs.push_back(phases_json(*r));
+      out.push_back(std::move(*r));
+    }
+    return out;
+  }
   NsResult go(NsSpec spec, int thesis_trials) {
-    spec.trials = trials > 0 ? trials : thesis_trials;
-    NsResult r = runner.run(spec);
-    runner.write(folder, r);
-    print_phases(r);
-    runs.push_back(phases_json(r));
-    return r;
+    std::vector<NsSpec> one;
+    one.push_back(std::move(spec));
+    return std::move(go_all(std::move(one), thesis_trials).front());
   }
 };
 
@@ -198,21 +219,19 @@ void two_moves(Context& c) {
 }
 
 void move_and_back(Context& c, bool forgetting) {
-  const NsResult r =
-      forgetting ? c.go(move_and_back_spec(Adaptation::forgetting, ForgetWhen::every_update,
-                                           "forgetting-every-update", "forgetting, f_p in every update"),
-                        10)
-                 : c.go(move_and_back_spec(Adaptation::none, ForgetWhen::every_update, "move-and-back",
-                                           "no forgetting"),
-                        10);
   if (forgetting) {
-    const NsResult once = c.go(move_and_back_spec(Adaptation::forgetting, ForgetWhen::once_per_episode,
-                                                  "forgetting-once-per-episode", "forgetting, f_p once per episode"),
-                               10);
-    later_phases_verdict(r, true, "Fig 4.17, f_p in every update");
-    later_phases_verdict(once, true, "Fig 4.17, f_p once per episode");
+    const std::vector<NsResult> rs =
+        c.go_all({move_and_back_spec(Adaptation::forgetting, ForgetWhen::every_update, "forgetting-every-update",
+                                     "forgetting, f_p in every update"),
+                  move_and_back_spec(Adaptation::forgetting, ForgetWhen::once_per_episode,
+                                     "forgetting-once-per-episode", "forgetting, f_p once per episode")},
+                 10);
+    later_phases_verdict(rs[0], true, "Fig 4.17, f_p in every update");
+    later_phases_verdict(rs[1], true, "Fig 4.17, f_p once per episode");
     return;
   }
+  const NsResult r =
+      c.go(move_and_back_spec(Adaptation::none, ForgetWhen::every_update, "move-and-back", "no forgetting"), 10);
   // Fig 4.14: the second location is hindered by the first; moving back shows no spike, but slower convergence.
   const NsPhase& p2 = r.phases[1];
   verdict("the second location plateaus well above the no-prior-learning baseline (Fig 4.14)",
@@ -241,14 +260,14 @@ void move_and_back(Context& c, bool forgetting) {
 }
 
 void forgetting_two_moves(Context& c) {
-  const NsResult every = c.go(two_moves_spec(Adaptation::forgetting, ForgetWhen::every_update,
-                                             "forgetting-every-update", "forgetting, f_p in every update"),
-                              10);
-  const NsResult once = c.go(two_moves_spec(Adaptation::forgetting, ForgetWhen::once_per_episode,
-                                            "forgetting-once-per-episode", "forgetting, f_p once per episode"),
-                             10);
-  later_phases_verdict(every, true, "Fig 4.16, f_p in every update");
-  later_phases_verdict(once, true, "Fig 4.16, f_p once per episode");
+  const std::vector<NsResult> rs =
+      c.go_all({two_moves_spec(Adaptation::forgetting, ForgetWhen::every_update, "forgetting-every-update",
+                               "forgetting, f_p in every update"),
+                two_moves_spec(Adaptation::forgetting, ForgetWhen::once_per_episode, "forgetting-once-per-episode",
+                               "forgetting, f_p once per episode")},
+               10);
+  later_phases_verdict(rs[0], true, "Fig 4.16, f_p in every update");
+  later_phases_verdict(rs[1], true, "Fig 4.16, f_p once per episode");
 }
 
 void adaptive_rates(Context& c) {
@@ -260,8 +279,9 @@ void adaptive_rates(Context& c) {
   adaptive.slug = "adaptive";
   adaptive.label = "the same with adaptive alpha and epsilon (maxima: alpha 0.03, epsilon 0.25)";
   adaptive.method = method(Adaptation::adaptive_rates);
-  const NsResult a = c.go(plain, 6);
-  const NsResult b = c.go(adaptive, 6);
+  const std::vector<NsResult> rs = c.go_all({plain, adaptive}, 6);
+  const NsResult& a = rs[0];
+  const NsResult& b = rs[1];
   const auto& pa = a.phases.back();
   const auto& pb = b.phases.back();
   // No real improvement: adaptive rates still plateau well above the baseline, or are not significantly better.
@@ -281,7 +301,7 @@ struct MlpCell {
   bool critic = false;  // the SOM + WMtk critic on the same task, for reference
 };
 
-nlohmann::json mlp(NsRunner& runner, const std::filesystem::path& folder, int trials_arg) {
+nlohmann::json mlp(NsRunner& runner, TrialEngine& engine, const std::filesystem::path& folder, int trials_arg) {
   const int trials = trials_arg > 0 ? trials_arg : 25;
   std::vector<MlpCell> cells;
   learn::TdMlpParams a;  // (a) 54 -> 5, raw input, accumulating naive traces, the critic's alpha / lambda / epsilon
@@ -326,8 +346,15 @@ nlohmann::json mlp(NsRunner& runner, const std::filesystem::path& folder, int tr
               trials);
   std::printf("  %-52s %-22s %-22s %-22s %-9s %s\n", "network", "training 1-20", "training last 20", "evaluation",
               "untrained", "learned?");
-  nlohmann::json out = nlohmann::json::array();
-  int learned = 0;
+  // Every network's trials in one stage of the journal, then the table.
+  std::vector<RunOptions> options;
+  std::vector<ExperimentCell> stage;
+  const world::Scenario& s = runner.prepared().scenario.scenario;
+  const std::uint64_t seed = runner.options().seed;
+  const experiment::RobotFactory factory = [&s, seed](int trial) -> std::unique_ptr<experiment::Robot> {
+    return std::make_unique<SimRobot>(
+        s, learn::split_seed(seed, static_cast<std::uint64_t>(trial), learn::Stream::sensor_noise));
+  };
   for (const MlpCell& cell : cells) {
     RunOptions o = runner.options();
     o.trials = trials;
@@ -340,24 +367,29 @@ nlohmann::json mlp(NsRunner& runner, const std::filesystem::path& folder, int tr
       cfg.learner.kind = experiment::LearnerKind::td_mlp;
       cfg.learner.mlp = cell.p;
     }
-    const world::Scenario& s = runner.prepared().scenario.scenario;
-    const std::uint64_t seed = o.seed;
-    const experiment::RobotFactory factory = [&s, seed](int trial) -> std::unique_ptr<experiment::Robot> {
-      return std::make_unique<SimRobot>(
-          s, learn::split_seed(seed, static_cast<std::uint64_t>(trial), learn::Stream::sensor_noise));
-    };
-    ProgressBar bar("  " + cell.slug);
-    const experiment::ExperimentResult r = experiment::run_experiment(
-        cfg, factory, runner.prepared().state_function(),
-        [&](const experiment::Progress& p) { bar.update(p.episodes_done, p.episodes_total); });
-    bar.finish();
+    stage.push_back({cfg, factory, runner.prepared().state_function(),
+                     {{"cell", cell.slug},
+                      {"robot", "sim"},
+                      {"run_options", run_options_json(o)},
+                      {"scenario_crc32", crc32_hex(runner.prepared().scenario.text)}}});
+    options.push_back(o);
+  }
+  const auto results = engine.run_experiments("mlp", stage, "  mlp");
+  if (!results) return nullptr;  // a shard: its trials are in the journal
+  nlohmann::json out = nlohmann::json::array();
+  int learned = 0;
+  for (std::size_t i = 0; i < cells.size(); ++i) {
+    const MlpCell& cell = cells[i];
+    const RunOptions& o = options[i];
+    const experiment::ExperimentConfig& cfg = stage[i].config;
+    const experiment::ExperimentResult& r = (*results)[i];
     const auto early = summarise_range(r, 0, 20);
     const auto late = summarise_range(r, cell.training - 20, 20);
     const auto eval = *experiment::summarise(r, experiment::Phase::evaluation);
     const auto untrained = *experiment::summarise(r, experiment::Phase::untrained);
     nlohmann::json extra = run_extra(o, runner.prepared());
     extra["experiment"] = {{"slug", cell.slug}, {"label", "mlp " + cell.label}};
-    experiment::write_run_folder(folder / cell.slug, cfg, r, extra);
+    TrialEngine::write_results(folder / cell.slug, cfg, r, extra);
     const bool ok = eval.ci95_high < untrained.ci95_low;
     learned += ok && !cell.critic ? 1 : 0;
     std::printf("  %-52s %-22s %-22s %-22s %-9.1f %s\n", cell.label.c_str(), ci(early).c_str(), ci(late).c_str(),
@@ -403,18 +435,26 @@ nlohmann::json compare(Context& c) {
       {"change-point-0.7", "change-point decay 0.7", cp_with_decay(0.7)},
   };
   const std::vector<GoalSchedule>& schedules = goal_schedules();
-  std::string table = "| schedule | method | phase 1 | phase 2 | phase 3 | recovery after move 1 | recovery after move 2 |\n"
-                      "|---|---|---|---|---|---|---|\n";
-  nlohmann::json j = nlohmann::json::array();
+  std::vector<NsSpec> specs;
   for (const GoalSchedule& s : schedules) {
-    std::string baseline_row = "| " + s.slug + " | baseline (no prior learning) |";
     for (const Method& m : methods) {
       NsSpec spec;
       spec.slug = s.slug + "-" + m.slug;
       spec.label = s.slug + ", " + m.label;
       spec.phases = s.phases;
       spec.method = m.p;
-      const NsResult r = c.go(spec, 30);  // beyond the thesis: 30 trials, enough to separate ~3 moves
+      specs.push_back(std::move(spec));
+    }
+  }
+  const std::vector<NsResult> rs = c.go_all(std::move(specs), 30);  // beyond the thesis: 30 trials, enough to separate ~3 moves
+  std::string table = "| schedule | method | phase 1 | phase 2 | phase 3 | recovery after move 1 | recovery after move 2 |\n"
+                      "|---|---|---|---|---|---|---|\n";
+  nlohmann::json j = nlohmann::json::array();
+  std::size_t next = 0;
+  for (const GoalSchedule& s : schedules) {
+    std::string baseline_row = "| " + s.slug + " | baseline (no prior learning) |";
+    for (const Method& m : methods) {
+      const NsResult& r = rs[next++];
       std::string row = "| " + s.slug + " | " + m.label + " |";
       for (const NsPhase& p : r.phases) row += " " + moves_pm(p.last100) + " |";
       for (std::size_t k = 1; k < r.phases.size(); ++k) {
@@ -447,39 +487,45 @@ const std::vector<std::string>& nonstationary_ids() { return kIds; }
 bool is_nonstationary_id(const std::string& id) { return std::find(kIds.begin(), kIds.end(), id) != kIds.end(); }
 
 nlohmann::json reproduce_nonstationary(const std::string& id, int trials, const RunOptions& base,
-                                       const LoadedScenario& scenario, const std::filesystem::path& folder) {
-  NsRunner runner(base, scenario);
+                                       const LoadedScenario& scenario, const std::filesystem::path& folder,
+                                       TrialEngine& engine) {
+  NsRunner runner(base, scenario, &engine, id + ".");
   const std::filesystem::path dir = folder / id;
   std::filesystem::create_directories(dir);
   nlohmann::json result;
   if (id == "mlp") {
-    result = mlp(runner, dir, trials);
+    result = mlp(runner, engine, dir, trials);
+    if (result.is_null()) return nullptr;
   } else {
     Context c{runner, dir, trials};
     std::printf("%s: fixed start order (-2,4), (3,3), (2,-4), (-3,-3); figures are the mean moves over each phase's "
                 "last 100 training episodes; baseline = the plain learner trained from scratch on that goal, same "
                 "seeds\n",
                 id.c_str());
-    if (id == "moved-goal-50") {
-      moved_goal(c, 50);
-    } else if (id == "moved-goal-100") {
-      moved_goal(c, 100);
-    } else if (id == "moved-goal-400") {
-      moved_goal(c, 400);
-    } else if (id == "moved-goal-long") {
-      moved_goal_long(c);
-    } else if (id == "two-moves") {
-      two_moves(c);
-    } else if (id == "move-and-back") {
-      move_and_back(c, false);
-    } else if (id == "adaptive-rates") {
-      adaptive_rates(c);
-    } else if (id == "forgetting-two-moves") {
-      forgetting_two_moves(c);
-    } else if (id == "forgetting-move-and-back") {
-      move_and_back(c, true);
-    } else if (id == "nonstationary-compare") {
-      result = compare(c);
+    try {
+      if (id == "moved-goal-50") {
+        moved_goal(c, 50);
+      } else if (id == "moved-goal-100") {
+        moved_goal(c, 100);
+      } else if (id == "moved-goal-400") {
+        moved_goal(c, 400);
+      } else if (id == "moved-goal-long") {
+        moved_goal_long(c);
+      } else if (id == "two-moves") {
+        two_moves(c);
+      } else if (id == "move-and-back") {
+        move_and_back(c, false);
+      } else if (id == "adaptive-rates") {
+        adaptive_rates(c);
+      } else if (id == "forgetting-two-moves") {
+        forgetting_two_moves(c);
+      } else if (id == "forgetting-move-and-back") {
+        move_and_back(c, true);
+      } else if (id == "nonstationary-compare") {
+        result = compare(c);
+      }
+    } catch (const ShardPart&) {
+      return nullptr;  // this shard's trials of every run of the id are in the journal
     }
     if (result.is_null()) result = {{"experiment", id}, {"runs", c.runs}};
   }

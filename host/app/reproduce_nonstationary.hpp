@@ -14,9 +14,13 @@ namespace wmaze::app {
 // moved-goal-50 ... mlp, nonstationary-compare, in the order `all` runs them.
 [[nodiscard]] const std::vector<std::string>& nonstationary_ids();
 [[nodiscard]] bool is_nonstationary_id(const std::string& id);
-// Runs one id (trials 0: the thesis' counts), prints its tables and verdicts, writes folder/<id>/... and the plots.
+class TrialEngine;
+
+// Runs one id (trials 0: the thesis' counts) through the engine's journal (a stage per run: "<id>.<run>", and "mlp"),
+// prints its tables and verdicts, writes folder/<id>/... and the plots. Null when the engine runs a shard (its
+// trials are in the journal, nothing is printed).
 [[nodiscard]] nlohmann::json reproduce_nonstationary(const std::string& id, int trials, const RunOptions& base,
-                                                     const LoadedScenario& scenario,
-                                                     const std::filesystem::path& folder);
+                                                     const LoadedScenario& scenario, const std::filesystem::path& folder,
+                                                     TrialEngine& engine);
 
 }  // namespace wmaze::app

@@ -436,34 +436,140 @@ void TrialEngine::finish() {
 }
 
 void TrialEngine::write_results(const fs::path& folder, const RunResult& r, const nlohmann::json& extra) {
+  write_results(folder, r.config, r.result, extra);
+}
+
+void TrialEngine::write_results(const fs::path& folder, const experiment::ExperimentConfig& config,
+                                const experiment::ExperimentResult& result, const nlohmann::json& extra) {
   fs::create_directories(folder);
-  for (const auto& [name, text] : experiment::run_folder_files(r.config, r.result, extra)) {
+  for (const auto& [name, text] : experiment::run_folder_files(config, result, extra)) {
     write_file_atomically(folder / name, text);
   }
 }
 
+// A stage as run_units runs it: what its results depend on, the trials of each cell and their episodes, how this
+// process prepares (before the clock) and runs one trial, and the cells as another process needs them.
+struct StageWork {
+  nlohmann::json identity;
+  std::vector<int> trials;
+  std::vector<std::int64_t> episodes;  // of one trial, per cell
+  std::vector<nlohmann::json> specs;   // empty: only this process's threads run the trials
+  int threads = 0;                     // 0: every core
+  std::function<void(const Unit&)> prepare;
+  std::function<experiment::TrialResult(const Unit&, const std::function<void()>& on_episode)> run;
+};
+
+namespace {
+// One cell's trials in trial order, as run_experiment puts them together.
+experiment::ExperimentResult gather(TrialEngine::Trials& have, int cell, int trials) {
+  experiment::ExperimentResult r;
+  r.trials = trials;
+  for (int t = 0; t < trials; ++t) {
+    experiment::TrialResult& tr = have.at({cell, t});
+    r.episodes.insert(r.episodes.end(), tr.episodes.begin(), tr.episodes.end());
+    r.redos.insert(r.redos.end(), tr.redos.begin(), tr.redos.end());
+    for (auto& path : tr.paths) r.paths.push_back(std::move(path));
+  }
+  return r;
+}
+}  // namespace
+
 std::optional<std::vector<RunResult>> TrialEngine::run(const std::string& stage, const std::vector<RunOptions>& cells,
                                                        const std::string& label) {
-  const SignalGuard signals;
+  StageWork w;
   // What the results depend on: every cell's recorded parameters and its scenario's text.
-  nlohmann::json identity = {{"stage", stage}, {"cells", nlohmann::json::array()}};
+  w.identity = {{"stage", stage}, {"cells", nlohmann::json::array()}};
   std::map<std::string, std::string> scenario_crc;
   for (const RunOptions& o : cells) {
-    identity["cells"].push_back(run_options_json(o));
-    if (!scenario_crc.contains(o.scenario)) {
-      char hex[16];
-      std::snprintf(hex, sizeof hex, "%08x", crc32(load_named_scenario(o.scenario).text));
-      scenario_crc[o.scenario] = hex;
-    }
+    w.identity["cells"].push_back(run_options_json(o));
+    if (!scenario_crc.contains(o.scenario)) scenario_crc[o.scenario] = crc32_hex(load_named_scenario(o.scenario).text);
+    w.trials.push_back(o.trials);
+    w.episodes.push_back(episodes_of(o));
+    w.specs.push_back(cell_spec(o));
   }
-  identity["scenario_crc32"] = scenario_crc;
+  w.identity["scenario_crc32"] = scenario_crc;
+  w.threads = cells.front().threads;
+  // The cells this process runs, prepared in order (the SOMs are trained or loaded before the clock).
+  struct CellRun {
+    const Prepared* prepared = nullptr;
+    std::optional<experiment::ExperimentConfig> config;
+    std::optional<experiment::StateFunction> state;
+  };
+  std::map<std::pair<int, int>, CellRun> runs;  // by (cell, SOM pair)
+  w.prepare = [&](const Unit& u) {
+    const UnitRun ur = unit_run(cells[static_cast<std::size_t>(u.cell)], u.trial);
+    CellRun& cr = runs[{u.cell, ur.pair}];
+    if (cr.prepared != nullptr) return;
+    cr.prepared = &cache_.get(ur.options);
+    cr.config = make_config(ur.options, *cr.prepared);
+    cr.state = cr.prepared->state_function();
+  };
+  w.run = [&](const Unit& u, const std::function<void()>& on_episode) {
+    const UnitRun ur = unit_run(cells[static_cast<std::size_t>(u.cell)], u.trial);
+    const CellRun& cr = runs.at({u.cell, ur.pair});
+    experiment::TrialResult r = run_one(ur.options, *cr.prepared, *cr.config, *cr.state, ur.trial, on_episode);
+    number_as(r, u.trial);
+    return r;
+  };
+  std::optional<Trials> have = run_units(stage, w, label);
+  if (!have) return std::nullopt;
+  std::vector<RunResult> results;
+  for (std::size_t c = 0; c < cells.size(); ++c) {
+    const RunOptions& o = cells[c];
+    RunResult r;
+    r.config = make_config(o, cache_.get(o));
+    r.result = gather(*have, static_cast<int>(c), o.trials);
+    r.untrained = experiment::summarise(r.result, experiment::Phase::untrained);
+    r.training = experiment::summarise(r.result, experiment::Phase::training);
+    r.evaluation = experiment::summarise(r.result, experiment::Phase::evaluation);
+    results.push_back(std::move(r));
+  }
+  return results;
+}
 
+std::optional<std::vector<experiment::ExperimentResult>> TrialEngine::run_experiments(
+    const std::string& stage, const std::vector<ExperimentCell>& cells, const std::string& label) {
+  StageWork w;
+  w.identity = {{"stage", stage}, {"cells", nlohmann::json::array()}};
+  for (const ExperimentCell& c : cells) {
+    nlohmann::json id = c.identity;
+    id["trials"] = c.config.trials;
+    id["config"] = experiment::to_json(c.config);
+    nlohmann::json paths = nlohmann::json::array();
+    for (const experiment::PathRequest& p : c.config.record_paths) paths.push_back({p.trial, p.phase, p.episode});
+    id["record_paths"] = paths;
+    id["episode_redos"] = c.config.episode_redos;
+    w.identity["cells"].push_back(id);
+    w.trials.push_back(c.config.trials);
+    w.episodes.push_back(static_cast<std::int64_t>(c.config.training_episodes) +
+                         static_cast<std::int64_t>(c.config.evaluation_episodes) * (c.config.untrained_level ? 2 : 1));
+  }
+  w.threads = cells.front().config.threads;
+  w.run = [&](const Unit& u, const std::function<void()>& on_episode) {
+    const ExperimentCell& c = cells[static_cast<std::size_t>(u.cell)];
+    const std::unique_ptr<experiment::Robot> robot = c.robot(u.trial);
+    if (!robot) throw std::runtime_error("experiment: the robot factory returned no robot for trial " + std::to_string(u.trial));
+    experiment::TrialResult r;
+    experiment::run_trial_into(c.config, u.trial, *robot, c.state, on_episode, {}, r);
+    return r;
+  };
+  std::optional<Trials> have = run_units(stage, w, label);
+  if (!have) return std::nullopt;
+  std::vector<experiment::ExperimentResult> results;
+  for (std::size_t c = 0; c < cells.size(); ++c) results.push_back(gather(*have, static_cast<int>(c), cells[c].config.trials));
+  return results;
+}
+
+std::optional<TrialEngine::Trials> TrialEngine::run_units(const std::string& stage, const StageWork& work,
+                                                          const std::string& label) {
+  const SignalGuard signals;
+  const std::size_t cell_count = work.trials.size();
   // Every unit in order; this shard's; the ones already journaled.
   std::vector<Unit> all;
-  for (std::size_t c = 0; c < cells.size(); ++c) {
-    for (int t = 0; t < cells[c].trials; ++t) all.push_back({static_cast<int>(c), t});
+  for (std::size_t c = 0; c < cell_count; ++c) {
+    for (int t = 0; t < work.trials[c]; ++t) all.push_back({static_cast<int>(c), t});
   }
-  std::map<std::pair<int, int>, experiment::TrialResult> have;
+  Trials have;
   std::unique_ptr<JournalLog> log;
   if (options_.enabled) {
     const fs::path stage_file = journal_files::stage(folder_, stage);
@@ -471,19 +577,20 @@ std::optional<std::vector<RunResult>> TrialEngine::run(const std::string& stage,
     std::error_code ec;
     if (fs::exists(stage_file, ec)) {
       const nlohmann::json before = nlohmann::json::parse(read_file(stage_file)).at("identity");
-      if (before != identity) {
+      if (before != work.identity) {
         throw UsageError("--resume " + folder_.string() + ": other parameters than the folder's (" +
-                         first_difference(before, identity, stage + " ") + ")");
+                         first_difference(before, work.identity, stage + " ") + ")");
       }
     } else {
-      write_file_durably(stage_file, nlohmann::json{{"identity", identity}, {"trials_total", all.size()}}.dump(2) + "\n");
+      write_file_durably(stage_file,
+                         nlohmann::json{{"identity", work.identity}, {"trials_total", all.size()}}.dump(2) + "\n");
     }
     std::size_t dropped = 0;
     for (const std::string& payload : JournalLog::read_valid(log_file, true, &dropped)) {
       const nlohmann::json j = nlohmann::json::parse(payload);
       const int c = j.at("cell").get<int>();
       const int t = j.at("trial").get<int>();
-      if (c < 0 || c >= static_cast<int>(cells.size()) || t < 0 || t >= cells[static_cast<std::size_t>(c)].trials) {
+      if (c < 0 || c >= static_cast<int>(cell_count) || t < 0 || t >= work.trials[static_cast<std::size_t>(c)]) {
         throw UsageError(log_file.string() + ": a record of cell " + std::to_string(c) + ", trial " +
                          std::to_string(t) + " that this run does not have");
       }
@@ -500,10 +607,11 @@ std::optional<std::vector<RunResult>> TrialEngine::run(const std::string& stage,
   std::int64_t shard_units = 0;
   std::int64_t total_episodes = 0;
   std::int64_t done_episodes = 0;
+  const auto episodes_of_unit = [&](const Unit& u) { return work.episodes[static_cast<std::size_t>(u.cell)]; };
   for (std::size_t u = 0; u < all.size(); ++u) {
     if (static_cast<int>(u % static_cast<std::size_t>(shard_.count)) != shard_.index) continue;
     ++shard_units;
-    const std::int64_t e = episodes_of(cells[static_cast<std::size_t>(all[u].cell)]);
+    const std::int64_t e = episodes_of_unit(all[u]);
     total_episodes += e;
     if (have.contains({all[u].cell, all[u].trial})) {
       done_episodes += e;
@@ -516,24 +624,10 @@ std::optional<std::vector<RunResult>> TrialEngine::run(const std::string& stage,
   write_status("running");
 
   if (!todo.empty() && g_signals.load() == 0) {
-    // The cells this process runs, prepared in order (the SOMs are trained or loaded here, before the clock).
-    struct CellRun {
-      const Prepared* prepared = nullptr;
-      std::optional<experiment::ExperimentConfig> config;
-      std::optional<experiment::StateFunction> state;
-    };
-    std::map<std::pair<int, int>, CellRun> runs;  // by (cell, SOM pair)
-    std::vector<nlohmann::json> specs;
-    for (const RunOptions& o : cells) specs.push_back(cell_spec(o));
     const auto& executor = executor_slot();
-    const bool remote = executor != nullptr;
-    for (const Unit& u : todo) {
-      const UnitRun ur = unit_run(cells[static_cast<std::size_t>(u.cell)], u.trial);
-      CellRun& cr = runs[{u.cell, ur.pair}];
-      if (cr.prepared != nullptr) continue;
-      cr.prepared = &cache_.get(ur.options);
-      cr.config = make_config(ur.options, *cr.prepared);
-      cr.state = cr.prepared->state_function();
+    const bool remote = executor != nullptr && !work.specs.empty();
+    if (work.prepare) {
+      for (const Unit& u : todo) work.prepare(u);
     }
 
     ProgressBar bar(label, "trials");
@@ -547,7 +641,7 @@ std::optional<std::vector<RunResult>> TrialEngine::run(const std::string& stage,
                        static_cast<double>(std::max<std::int64_t>(1, total_episodes));
       bar.update(finished, shard_units, std::min(1.0, f));
     };
-    const auto on_episode = [&] {
+    const std::function<void()> on_episode = [&] {
       if (g_signals.load() >= 2) throw StopNow{};
       ++running_episodes;
       const std::unique_lock lock(progress_mutex, std::try_to_lock);
@@ -555,7 +649,8 @@ std::optional<std::vector<RunResult>> TrialEngine::run(const std::string& stage,
     };
     std::mutex have_mutex;
     const auto keep = [&](const Unit& u, experiment::TrialResult r, const std::string* record) {
-      // The record is made outside the lock; only the map, the queue of the journal and the bar are shared.
+      // The record is made outside the lock; only the map, the journal and the bar are shared. The record is in
+      // the journal (the page cache) before the bar counts it.
       std::string made;
       if (log && record == nullptr) {
         made = record_of(u.cell, u.trial, r);
@@ -568,22 +663,18 @@ std::optional<std::vector<RunResult>> TrialEngine::run(const std::string& stage,
       }
       const std::scoped_lock lock(progress_mutex);
       ++finished;
-      finished_episodes += episodes_of(cells[static_cast<std::size_t>(u.cell)]);
+      finished_episodes += episodes_of_unit(u);
       show();
     };
     const auto local = [&](std::size_t i) {
       const Unit& u = todo[i];
-      const RunOptions& o = cells[static_cast<std::size_t>(u.cell)];
-      const UnitRun ur = unit_run(o, u.trial);
-      const CellRun& cr = runs.at({u.cell, ur.pair});
       experiment::TrialResult r;
       try {
-        r = run_one(ur.options, *cr.prepared, *cr.config, *cr.state, ur.trial, on_episode);
+        r = work.run(u, on_episode);
       } catch (const StopNow&) {
         return;  // the second signal: this trial is dropped, the journal keeps the finished ones
       }
-      number_as(r, u.trial);
-      running_episodes -= episodes_of(o);
+      running_episodes -= episodes_of_unit(u);
       keep(u, std::move(r), nullptr);
     };
     const auto done = [&](std::size_t i, const std::string& record) {
@@ -596,13 +687,13 @@ std::optional<std::vector<RunResult>> TrialEngine::run(const std::string& stage,
       keep(u, trial_from_json(j), &record);
     };
     const int hw = static_cast<int>(std::max(1U, std::thread::hardware_concurrency()));
-    const int wanted = cells.front().threads > 0 ? cells.front().threads : hw;
+    const int wanted = work.threads > 0 ? work.threads : hw;
     const int threads = std::clamp(wanted, 1, static_cast<int>(todo.size()));
     const auto stopping = [] { return g_signals.load() > 0; };
     if (remote) {
-      executor->execute(specs, todo, threads, local, done, stopping);
+      executor->execute(work.specs, todo, threads, local, done, stopping);
     } else {
-      LocalExecutor().execute(specs, todo, threads, local, done, stopping);
+      LocalExecutor().execute(work.specs, todo, threads, local, done, stopping);
     }
     bar.finish();
     if (log) log->sync();
@@ -612,30 +703,9 @@ std::optional<std::vector<RunResult>> TrialEngine::run(const std::string& stage,
     write_status("partial", "stopped by a signal; continue with --resume");
     throw RunStopped(g_last_signal.load());
   }
-  if (have.size() < all.size()) {
-    write_status("running");
-    return std::nullopt;
-  }
-  std::vector<RunResult> results;
-  for (std::size_t c = 0; c < cells.size(); ++c) {
-    const RunOptions& o = cells[c];
-    const Prepared& p = cache_.get(o);
-    RunResult r;
-    r.config = make_config(o, p);
-    r.result.trials = o.trials;
-    for (int t = 0; t < o.trials; ++t) {
-      experiment::TrialResult& tr = have.at({static_cast<int>(c), t});
-      r.result.episodes.insert(r.result.episodes.end(), tr.episodes.begin(), tr.episodes.end());
-      r.result.redos.insert(r.result.redos.end(), tr.redos.begin(), tr.redos.end());
-      for (auto& path : tr.paths) r.result.paths.push_back(std::move(path));
-    }
-    r.untrained = experiment::summarise(r.result, experiment::Phase::untrained);
-    r.training = experiment::summarise(r.result, experiment::Phase::training);
-    r.evaluation = experiment::summarise(r.result, experiment::Phase::evaluation);
-    results.push_back(std::move(r));
-  }
   write_status("running");
-  return results;
+  if (have.size() < all.size()) return std::nullopt;
+  return have;
 }
 
 }  // namespace wmaze::app

@@ -93,8 +93,22 @@ void set_unit_executor(std::shared_ptr<UnitExecutor> executor);
 [[nodiscard]] nlohmann::json cell_spec(const RunOptions& o);
 [[nodiscard]] std::string run_unit_from_spec(const nlohmann::json& spec, int cell, int trial, PreparedCache& cache);
 
+// A cell given as an experiment rather than as run options (the moving-platform, MLP and lab ids of reproduce):
+// its config, the robot of each trial, the state function, and what else its results depend on (`identity`: the
+// run options it was made from, the scenario's checksum, the kind of robot...), which a resume must match.
+struct ExperimentCell {
+  experiment::ExperimentConfig config;
+  experiment::RobotFactory robot;
+  experiment::StateFunction state;
+  nlohmann::json identity = nlohmann::json::object();
+};
+
+struct StageWork;
+
 class TrialEngine {
  public:
+  using Trials = std::map<std::pair<int, int>, experiment::TrialResult>;  // by (cell, trial)
+
   // `command` names the command in the journal ("train", "sweep", "reproduce"); a resumed folder must be of the
   // same command and program version.
   TrialEngine(std::filesystem::path folder, JournalOptions options, std::string command);
@@ -108,16 +122,25 @@ class TrialEngine {
   // with other parameters.
   std::optional<std::vector<RunResult>> run(const std::string& stage, const std::vector<RunOptions>& cells,
                                             const std::string& label);
+  // The same for cells given as experiments, on this process's threads (config.threads of the first cell; a
+  // remote executor is not used: another process could not make their robots): every cell's result as
+  // run_experiment gives it, once the journal holds all of them; nullopt when it holds only this shard's.
+  std::optional<std::vector<experiment::ExperimentResult>> run_experiments(const std::string& stage,
+                                                                           const std::vector<ExperimentCell>& cells,
+                                                                           const std::string& label);
   [[nodiscard]] const Prepared& prepared(const RunOptions& o) { return cache_.get(o); }
   [[nodiscard]] bool sharded() const { return shard_.count > 1; }
   [[nodiscard]] const Shard& shard() const { return shard_; }
   [[nodiscard]] const std::filesystem::path& folder() const { return folder_; }
   // The whole command is done: the status says complete (or, for a shard, that its part is).
   void finish();
-  // Writes a run folder's files, each durably (a resumed run rewrites them).
+  // Writes a run folder's files, each replaced atomically (a resumed run rewrites them); finish() makes them durable.
   static void write_results(const std::filesystem::path& folder, const RunResult& r, const nlohmann::json& extra);
+  static void write_results(const std::filesystem::path& folder, const experiment::ExperimentConfig& config,
+                            const experiment::ExperimentResult& result, const nlohmann::json& extra);
 
  private:
+  std::optional<Trials> run_units(const std::string& stage, const StageWork& work, const std::string& label);
   void write_status(const std::string& status, const std::string& note = "");
   std::filesystem::path folder_;
   JournalOptions options_;

@@ -256,6 +256,70 @@ TEST_F(Cluster, shards_merge_into_the_single_run_and_bad_sets_are_refused) {
   EXPECT_NE(text_of(log).find("not a journaled run folder"), std::string::npos) << text_of(log);
 }
 
+// Every result file under `want` (not the journal, not the plots) has the same bytes under `got`; returns how many.
+std::size_t expect_same_files(const fs::path& got, const fs::path& want) {
+  std::size_t n = 0;
+  for (const auto& e : fs::recursive_directory_iterator(want)) {
+    const fs::path rel = fs::relative(e.path(), want);
+    const std::string ext = e.path().extension().string();
+    if (!e.is_regular_file() || *rel.begin() == "journal" || (ext != ".csv" && ext != ".json" && ext != ".md")) continue;
+    EXPECT_TRUE(same_bytes(got / rel, want / rel)) << (got / rel);
+    ++n;
+  }
+  return n;
+}
+
+// A moving-platform id runs through the journal too (a stage per learner and per baseline): its shards merge into
+// the single run, and a folder cut as a kill -9 leaves it (half of every stage's records, a torn line) resumes to
+// the same bytes, the printed tables included.
+TEST_F(Cluster, a_moving_platform_reproduce_id_shards_merges_and_resumes_to_the_same_bytes) {
+  const fs::path log = dir_ / "moving.log";
+  const std::vector<std::string> args = {kProgram, "reproduce", "moved-goal-50", "--trials", "4", "--cache-dir",
+                                         (dir_ / "cache").string(), "--quiet", "--threads", "2"};
+  ASSERT_EQ(run(with(args, {"--out", (dir_ / "ref").string()}), dir_ / "ref.txt"), 0) << text_of(dir_ / "ref.txt");
+  for (const char* k : {"1/2", "2/2"}) {
+    ASSERT_EQ(run(with(args, {"--shard", k, "--out", (dir_ / (std::string("part-") + k[0])).string()}), log), 0)
+        << text_of(log);
+  }
+  ASSERT_EQ(run({kProgram, "merge", (dir_ / "part-2").string(), (dir_ / "part-1").string(), "--out",
+                 (dir_ / "merged").string()},
+                dir_ / "merged.txt"),
+            0)
+      << text_of(dir_ / "merged.txt");
+  EXPECT_GE(expect_same_files(dir_ / "merged", dir_ / "ref"), 10U);
+
+  // The reference's journal, every stage cut to half its records and a torn line, and no results: as kill -9 leaves it.
+  const fs::path cut = dir_ / "cut";
+  fs::create_directories(cut);
+  fs::copy(dir_ / "ref" / "journal", cut / "journal");
+  int stages = 0;
+  for (const auto& e : fs::directory_iterator(cut / "journal")) {
+    if (e.path().extension() != ".log") continue;
+    ++stages;
+    const std::string text = text_of(e.path());
+    std::size_t at = 0;
+    for (int k = 0; k < 2; ++k) at = text.find('\n', at) + 1;
+    std::ofstream(e.path(), std::ios::binary | std::ios::trunc) << text.substr(0, at) << text.substr(at, 40);
+  }
+  EXPECT_EQ(stages, 3);  // the learner and the baselines of its two goals
+  ASSERT_EQ(run(with(args, {"--resume", cut.string()}), dir_ / "cut.txt"), 0) << text_of(dir_ / "cut.txt");
+  EXPECT_GE(expect_same_files(cut, dir_ / "ref"), 10U);
+  // The printed tables too (the timings and the folder aside).
+  const auto tables = [](const fs::path& p) {
+    std::istringstream in(text_of(p));
+    std::string kept;
+    for (std::string line; std::getline(in, line);) {
+      if (line.find("wall time") == std::string::npos && line.find("plots:") == std::string::npos &&
+          line.find("cut ") == std::string::npos) {
+        kept += line + "\n";
+      }
+    }
+    return kept;
+  };
+  EXPECT_EQ(tables(dir_ / "cut.txt"), tables(dir_ / "ref.txt"));
+  EXPECT_NE(tables(dir_ / "ref.txt").find("moved-goal-50"), std::string::npos);
+}
+
 // The Slurm array's environment read as the shard (the form every array task runs), then merged.
 TEST_F(Cluster, slurm_array_environment_is_read_as_the_shard) {
   const fs::path log = dir_ / "slurm-env.log";

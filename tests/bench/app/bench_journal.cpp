@@ -147,10 +147,13 @@ int main(int argc, char** argv) {
                 *std::max_element(s.wall.begin(), s.wall.end()), median(s.cpu));
   }
   const auto report = [&](const Side& s, const std::vector<double>& r) {
-    std::printf("  %s: %+.2f %% of the sweep's wall time (median of the paired ratios; medians %+.2f %%), "
-                "%+.2f %% of its CPU time\n",
+    // The fastest run of a side is the one the other load slowed least: the ratio of the minima is the third view.
+    const double min_ratio = *std::min_element(s.wall.begin(), s.wall.end()) /
+                             *std::min_element(sides[1].wall.begin(), sides[1].wall.end());
+    std::printf("  %s: %+.2f %% of the sweep's wall time (median of the paired ratios; medians %+.2f %%, minima "
+                "%+.2f %%), %+.2f %% of its CPU time\n",
                 s.name.c_str(), 100.0 * (median(r) - 1.0), 100.0 * (median(s.wall) / median(sides[1].wall) - 1.0),
-                100.0 * (median(s.cpu) / median(sides[1].cpu) - 1.0));
+                100.0 * (min_ratio - 1.0), 100.0 * (median(s.cpu) / median(sides[1].cpu) - 1.0));
   };
   report(sides[0], ratios);
   if (!also.empty()) report(sides[2], ratios_also);

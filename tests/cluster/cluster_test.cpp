@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -157,6 +158,32 @@ TEST_F(Cluster, killed_with_sigkill_again_and_again_and_resumed_gives_the_same_b
   EXPECT_NE(text_of(run_dir / "journal" / "status.json").find("\"complete\""), std::string::npos);
 }
 
+// The progress line says "trials K/48": a kill -9 at once must find at least K records in the journal (each is
+// written before it is counted, not queued), and the resume must still give the uninterrupted run's bytes. With
+// the journal's group commit of an hour, no record is on the disk yet: the page cache alone must keep them.
+TEST_F(Cluster, every_trial_the_progress_reports_is_in_the_journal_at_a_kill_9) {
+  const fs::path run_dir = dir_ / "reported";
+  const fs::path log = run_dir / "journal" / "cells.log";
+  const fs::path out = dir_ / "reported.log";
+  const pid_t pid = spawn(with(sweep_args(dir_ / "cache"), {"--out", run_dir.string(), "--sync-interval", "3600"}), out);
+  long reported = 0;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (reported == 0 && std::chrono::steady_clock::now() < deadline) {
+    const std::string text = text_of(out);
+    for (std::size_t at = text.find("trials "); at != std::string::npos; at = text.find("trials ", at + 1)) {
+      reported = std::max(reported, std::strtol(text.c_str() + at + 7, nullptr, 10));
+    }
+    if (reported == 0) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  ::kill(pid, SIGKILL);
+  ASSERT_EQ(wait_for(pid), 128 + SIGKILL) << "the run ended before the kill: " << text_of(out);
+  ASSERT_GT(reported, 0) << text_of(out);
+  std::printf("  the progress said %ld trials; after kill -9 the journal held %zu\n", reported, lines_of(log));
+  EXPECT_GE(static_cast<long>(lines_of(log)), reported) << text_of(out);
+  ASSERT_EQ(run(with(sweep_args(dir_ / "cache"), {"--resume", run_dir.string(), "--quiet"}), out), 0) << text_of(out);
+  expect_same_results(run_dir, dir_ / "single", kCells);
+}
+
 // SIGINT: the running trials finish, the folder says partial, exit 130; SIGTERM likewise (143); resume completes.
 TEST_F(Cluster, sigint_and_sigterm_stop_cleanly_with_a_partial_folder_that_resumes) {
   const fs::path run_dir = dir_ / "stopped";
@@ -227,6 +254,70 @@ TEST_F(Cluster, shards_merge_into_the_single_run_and_bad_sets_are_refused) {
   EXPECT_NE(text_of(log).find("is a shard of 2"), std::string::npos) << text_of(log);
   EXPECT_EQ(run({kProgram, "merge", (dir_ / "single" / "lambda0.7").string()}, log), 2);
   EXPECT_NE(text_of(log).find("not a journaled run folder"), std::string::npos) << text_of(log);
+}
+
+// Every result file under `want` (not the journal, not the plots) has the same bytes under `got`; returns how many.
+std::size_t expect_same_files(const fs::path& got, const fs::path& want) {
+  std::size_t n = 0;
+  for (const auto& e : fs::recursive_directory_iterator(want)) {
+    const fs::path rel = fs::relative(e.path(), want);
+    const std::string ext = e.path().extension().string();
+    if (!e.is_regular_file() || *rel.begin() == "journal" || (ext != ".csv" && ext != ".json" && ext != ".md")) continue;
+    EXPECT_TRUE(same_bytes(got / rel, want / rel)) << (got / rel);
+    ++n;
+  }
+  return n;
+}
+
+// A moving-platform id runs through the journal too (a stage per learner and per baseline): its shards merge into
+// the single run, and a folder cut as a kill -9 leaves it (half of every stage's records, a torn line) resumes to
+// the same bytes, the printed tables included.
+TEST_F(Cluster, a_moving_platform_reproduce_id_shards_merges_and_resumes_to_the_same_bytes) {
+  const fs::path log = dir_ / "moving.log";
+  const std::vector<std::string> args = {kProgram, "reproduce", "moved-goal-50", "--trials", "4", "--cache-dir",
+                                         (dir_ / "cache").string(), "--quiet", "--threads", "2"};
+  ASSERT_EQ(run(with(args, {"--out", (dir_ / "ref").string()}), dir_ / "ref.txt"), 0) << text_of(dir_ / "ref.txt");
+  for (const char* k : {"1/2", "2/2"}) {
+    ASSERT_EQ(run(with(args, {"--shard", k, "--out", (dir_ / (std::string("part-") + k[0])).string()}), log), 0)
+        << text_of(log);
+  }
+  ASSERT_EQ(run({kProgram, "merge", (dir_ / "part-2").string(), (dir_ / "part-1").string(), "--out",
+                 (dir_ / "merged").string()},
+                dir_ / "merged.txt"),
+            0)
+      << text_of(dir_ / "merged.txt");
+  EXPECT_GE(expect_same_files(dir_ / "merged", dir_ / "ref"), 10U);
+
+  // The reference's journal, every stage cut to half its records and a torn line, and no results: as kill -9 leaves it.
+  const fs::path cut = dir_ / "cut";
+  fs::create_directories(cut);
+  fs::copy(dir_ / "ref" / "journal", cut / "journal");
+  int stages = 0;
+  for (const auto& e : fs::directory_iterator(cut / "journal")) {
+    if (e.path().extension() != ".log") continue;
+    ++stages;
+    const std::string text = text_of(e.path());
+    std::size_t at = 0;
+    for (int k = 0; k < 2; ++k) at = text.find('\n', at) + 1;
+    std::ofstream(e.path(), std::ios::binary | std::ios::trunc) << text.substr(0, at) << text.substr(at, 40);
+  }
+  EXPECT_EQ(stages, 3);  // the learner and the baselines of its two goals
+  ASSERT_EQ(run(with(args, {"--resume", cut.string()}), dir_ / "cut.txt"), 0) << text_of(dir_ / "cut.txt");
+  EXPECT_GE(expect_same_files(cut, dir_ / "ref"), 10U);
+  // The printed tables too (the timings and the folder aside).
+  const auto tables = [](const fs::path& p) {
+    std::istringstream in(text_of(p));
+    std::string kept;
+    for (std::string line; std::getline(in, line);) {
+      if (line.find("wall time") == std::string::npos && line.find("plots:") == std::string::npos &&
+          line.find("cut ") == std::string::npos) {
+        kept += line + "\n";
+      }
+    }
+    return kept;
+  };
+  EXPECT_EQ(tables(dir_ / "cut.txt"), tables(dir_ / "ref.txt"));
+  EXPECT_NE(tables(dir_ / "ref.txt").find("moved-goal-50"), std::string::npos);
 }
 
 // The Slurm array's environment read as the shard (the form every array task runs), then merged.

@@ -7,7 +7,7 @@ function(wmaze_input_test target)
   add_dependencies(wmaze_input_tests ${target})
 endfunction()
 
-foreach(dir repo protocol learn world experiment firmware sil vision app cluster view fuzz bench)
+foreach(dir repo protocol files learn world experiment firmware sil vision app cluster view fuzz bench)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

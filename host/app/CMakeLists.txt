@@ -22,7 +22,7 @@ if(TARGET wmaze_experiment AND TARGET wmaze_world AND TARGET wmaze_learn)
     cmd_view.cpp
     live_view.cpp)
   target_include_directories(wmaze_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/host ${PROJECT_SOURCE_DIR})
-  target_link_libraries(wmaze_app PUBLIC wmaze_experiment wmaze_learn wmaze_world wmaze::cli nlohmann_json::nlohmann_json
+  target_link_libraries(wmaze_app PUBLIC wmaze_experiment wmaze_learn wmaze_world wmaze::cli wmaze::files nlohmann_json::nlohmann_json
     wmaze::view PRIVATE fmt::fmt ZLIB::ZLIB)  # fmt: plot.cpp, reproduce_nonstationary.cpp, journal.cpp; zlib: crc32
   target_compile_definitions(wmaze_app PRIVATE WMAZE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   wmaze_warnings(wmaze_app)

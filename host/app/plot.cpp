@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "experiment/results.hpp"
+#include "files/csv.hpp"
 #include "run_options.hpp"
 #include "sim/world/scenario.hpp"
 
@@ -21,40 +22,22 @@ namespace wmaze::app {
 
 namespace {
 
-struct Csv {
-  std::vector<std::string> header;
-  std::vector<std::vector<std::string>> rows;
-  [[nodiscard]] int column(const std::string& name, const std::filesystem::path& file) const {
-    for (std::size_t i = 0; i < header.size(); ++i) {
-      if (header[i] == name) return static_cast<int>(i);
-    }
-    throw UsageError(file.string() + ": no column \"" + name + "\"");
+// The shared reader; its errors are bad input here (exit code 2).
+files::CsvTable read_csv(const std::filesystem::path& file) {
+  try {
+    return files::read_csv(file);
+  } catch (const files::CsvError& e) {
+    throw UsageError(e.what());
   }
-};
+}
 
-Csv read_csv(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  if (!in) throw UsageError(file.string() + ": cannot be read");
-  Csv csv;
-  std::string line;
-  int n = 0;
-  while (std::getline(in, line)) {
-    ++n;
-    std::vector<std::string> cells;
-    std::stringstream ss(line);
-    std::string cell;
-    while (std::getline(ss, cell, ',')) cells.push_back(cell);
-    if (n == 1) {
-      csv.header = cells;
-    } else if (!cells.empty()) {
-      if (cells.size() != csv.header.size()) {
-        throw UsageError(fmt::format("{}:{}: {} fields, the header has {}", file.string(), n, cells.size(),
-                                     csv.header.size()));
-      }
-      csv.rows.push_back(std::move(cells));
-    }
+// A column's index, as the int the loops below use; a missing column is bad input.
+int column(const files::CsvTable& csv, std::string_view name) {
+  try {
+    return static_cast<int>(csv.column(name));
+  } catch (const files::CsvError& e) {
+    throw UsageError(e.what());
   }
-  return csv;
 }
 
 nlohmann::json read_json(const std::filesystem::path& file) {
@@ -73,11 +56,11 @@ struct Curve {
 };
 
 Curve training_curve(const std::filesystem::path& episodes_csv) {
-  const Csv csv = read_csv(episodes_csv);
-  const int c_trial = csv.column("trial", episodes_csv);
-  const int c_phase = csv.column("phase", episodes_csv);
-  const int c_episode = csv.column("episode", episodes_csv);
-  const int c_moves = csv.column("moves", episodes_csv);
+  const files::CsvTable csv = read_csv(episodes_csv);
+  const int c_trial = column(csv, "trial");
+  const int c_phase = column(csv, "phase");
+  const int c_episode = column(csv, "episode");
+  const int c_moves = column(csv, "moves");
   std::map<int, std::vector<double>> by_trial;
   for (const auto& r : csv.rows) {
     if (r[static_cast<std::size_t>(c_phase)] != "training") continue;
@@ -247,16 +230,16 @@ void paths_plot(const std::filesystem::path& folder, std::vector<std::filesystem
   const nlohmann::json params = read_json(folder / "parameters.json");
   if (!params.contains("scenario") || !params["scenario"].contains("text")) return;
   const world::Scenario s = world::parse_scenario(params["scenario"]["text"].get<std::string>(), "parameters.json");
-  const Csv csv = read_csv(file);
-  const int c_ep = csv.column("episode", file);
-  const int c_gx = csv.column("goal_x_m", file);
-  const int c_gy = csv.column("goal_y_m", file);
-  const int c_moves = csv.column("moves", file);
-  const int c_found = csv.column("found", file);
-  const int c_step = csv.column("step", file);
-  const int c_x = csv.column("x_m", file);
-  const int c_y = csv.column("y_m", file);
-  const int c_h = csv.column("heading_rad", file);
+  const files::CsvTable csv = read_csv(file);
+  const int c_ep = column(csv, "episode");
+  const int c_gx = column(csv, "goal_x_m");
+  const int c_gy = column(csv, "goal_y_m");
+  const int c_moves = column(csv, "moves");
+  const int c_found = column(csv, "found");
+  const int c_step = column(csv, "step");
+  const int c_x = column(csv, "x_m");
+  const int c_y = column(csv, "y_m");
+  const int c_h = column(csv, "heading_rad");
   struct Ep {
     int episode;
     double gx, gy;

@@ -11,5 +11,5 @@ add_library(wmaze::experiment ALIAS wmaze_experiment)
 target_include_directories(wmaze_experiment PUBLIC ${PROJECT_SOURCE_DIR}/host)
 target_link_libraries(wmaze_experiment
   PUBLIC wmaze::learn Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads
-  PRIVATE fmt::fmt wmaze::config)
+  PRIVATE fmt::fmt wmaze::files)
 wmaze_warnings(wmaze_experiment)

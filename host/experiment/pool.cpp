@@ -12,7 +12,7 @@
 #include <thread>
 #include <toml++/toml.h>
 
-#include "config/toml_reader.hpp"
+#include "files/toml_reader.hpp"
 
 #include "learn/random.hpp"
 
@@ -20,7 +20,7 @@ namespace wmaze::experiment {
 
 namespace {
 
-using Reader = config::TomlReader<std::runtime_error>;
+using Reader = files::TomlReader<std::runtime_error>;
 
 // A non-empty list of [x, y] inside the pool.
 std::vector<std::array<double, 2>> points(const Reader& r, const toml::table& t, const std::string& path,
@@ -41,7 +41,7 @@ std::vector<std::array<double, 2>> points(const Reader& r, const toml::table& t,
 }  // namespace
 
 PoolScenario load_pool_scenario(const std::filesystem::path& file) {
-  const toml::table t = config::parse_toml_file<std::runtime_error>(file);
+  const toml::table t = files::parse_toml_file<std::runtime_error>(file);
   const Reader r(file.string());
   r.only_keys(t, "", {"name", "assumptions", "pool", "swim", "tasks", "place_cells"});
   PoolScenario s;

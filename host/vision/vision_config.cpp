@@ -8,7 +8,7 @@
 #include <sstream>
 #include <toml++/toml.h>
 
-#include "config/toml_reader.hpp"
+#include "files/toml_reader.hpp"
 
 namespace wmaze::vision {
 
@@ -34,7 +34,7 @@ VisionConfig default_vision_config() {
 
 namespace {
 
-using Reader = config::TomlReader<VisionConfigError>;
+using Reader = files::TomlReader<VisionConfigError>;
 
 void read_rule(const Reader& r, const toml::table& t, const std::string& path, ColourRule& rule) {
   r.only_keys(t, path, {"hue_deg", "saturation_min", "value_min", "value_max", "dominant", "rgb_margin"});
@@ -109,11 +109,11 @@ VisionConfig build(const toml::table& root, const std::string& source) {
 }  // namespace
 
 VisionConfig parse_vision_config(std::string_view text, std::string_view source_name) {
-  return build(config::parse_toml_text<VisionConfigError>(text, source_name), std::string(source_name));
+  return build(files::parse_toml_text<VisionConfigError>(text, source_name), std::string(source_name));
 }
 
 VisionConfig load_vision_config(const std::filesystem::path& file) {
-  return build(config::parse_toml_file<VisionConfigError>(file), file.string());
+  return build(files::parse_toml_file<VisionConfigError>(file), file.string());
 }
 
 }  // namespace wmaze::vision

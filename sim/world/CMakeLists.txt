@@ -6,7 +6,7 @@ add_library(wmaze_world
   blob_finder.cpp
   world.cpp)
 target_include_directories(wmaze_world PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(wmaze_world PRIVATE wmaze::config)
+target_link_libraries(wmaze_world PRIVATE wmaze::files)
 wmaze_warnings(wmaze_world)
 
 # wmaze_render: the cameras as rendered RGB images (OpenCV), with ground truth per panel.

@@ -11,7 +11,7 @@
 #include <utility>
 #include <toml++/toml.h>
 
-#include "config/toml_reader.hpp"
+#include "files/toml_reader.hpp"
 
 namespace wmaze::world {
 
@@ -59,7 +59,7 @@ namespace {
 
 constexpr double kOnWallTolerance_m = 1e-6;
 
-using Reader = config::TomlReader<ScenarioError>;
+using Reader = files::TomlReader<ScenarioError>;
 
 Vec2 point(const Reader& r, const toml::node& n, std::string_view key) {
   const auto xy = r.pair(n, key, "a point [x, y] in metres");
@@ -388,11 +388,11 @@ Scenario build(const toml::table& root, std::string source) {
 }  // namespace
 
 Scenario parse_scenario(std::string_view text, std::string_view source_name) {
-  return build(config::parse_toml_text<ScenarioError>(text, source_name), std::string(source_name));
+  return build(files::parse_toml_text<ScenarioError>(text, source_name), std::string(source_name));
 }
 
 Scenario load_scenario(const std::filesystem::path& file) {
-  return build(config::parse_toml_file<ScenarioError>(file), file.string());
+  return build(files::parse_toml_file<ScenarioError>(file), file.string());
 }
 
 }  // namespace wmaze::world

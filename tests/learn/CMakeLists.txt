@@ -10,7 +10,7 @@ add_executable(learn_tests
   nonstationary_test.cpp
   mlp_test.cpp
   models_test.cpp)
-target_link_libraries(learn_tests PRIVATE wmaze::learn GTest::gtest_main)
+target_link_libraries(learn_tests PRIVATE wmaze::learn wmaze::files GTest::gtest_main)
 # The recorded WMtk traces and rand() streams live in the repository (tests/data/wmtk/README.md).
 target_compile_definitions(learn_tests PRIVATE WMAZE_WMTK_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data/wmtk")
 wmaze_warnings(learn_tests)

@@ -16,7 +16,7 @@
 #include <string_view>
 #include <toml++/toml.h>
 
-namespace wmaze::config {
+namespace wmaze::files {
 
 template <typename Error>
 class TomlReader {
@@ -193,4 +193,4 @@ toml::table parse_toml_text(std::string_view text, std::string_view source_name)
   }
 }
 
-}  // namespace wmaze::config
+}  // namespace wmaze::files

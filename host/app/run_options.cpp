@@ -12,6 +12,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "files/lookup.hpp"
 #include "learn/random.hpp"
 #include "learn/wmtk_critic.hpp"
 #include "sim/world/kinematics.hpp"
@@ -226,22 +227,9 @@ std::vector<std::string> parameter_names() {
 }
 
 std::filesystem::path find_scenario_file(const std::string& name_or_path) {
-  std::vector<std::filesystem::path> candidates;
-  if (name_or_path.find('/') != std::string::npos || name_or_path.ends_with(".toml")) {
-    candidates.emplace_back(name_or_path);
-  } else {
-    const std::string file = name_or_path + ".toml";
-    candidates.push_back(std::filesystem::path("scenarios") / file);
-    candidates.push_back(program_dir() / ".." / ".." / "scenarios" / file);  // build/bin -> source tree
-    candidates.push_back(std::filesystem::path(WMAZE_SOURCE_DIR) / "scenarios" / file);
-  }
-  for (const auto& c : candidates) {
-    std::error_code ec;
-    if (std::filesystem::is_regular_file(c, ec)) return c.lexically_normal();
-  }
-  std::string msg = "scenario \"" + name_or_path + "\" not found (looked for:";
-  for (const auto& c : candidates) msg += " " + c.lexically_normal().string();
-  throw world::ScenarioError(msg + ")");
+  const files::Lookup l = files::find_scenario(name_or_path);
+  if (l.found.empty()) throw world::ScenarioError("scenario \"" + name_or_path + "\" not found" + l.tried_text());
+  return l.found;
 }
 
 LoadedScenario load_named_scenario(const std::string& name_or_path) {

@@ -6,6 +6,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "files/lookup.hpp"
 #include "cli/numbers.hpp"
 #include "io/camera_source.hpp"
 #include "io/image_file.hpp"
@@ -15,23 +16,12 @@ namespace wmaze::app {
 
 namespace fs = std::filesystem;
 
-fs::path shipped_file(const std::string& relative) {
-  for (const fs::path& base : {fs::current_path(), fs::path(WMAZE_SOURCE_DIR)}) {
-    const fs::path p = base / relative;
-    if (fs::exists(p)) return p;
-  }
-  return {};
-}
+fs::path shipped_file(const std::string& relative) { return files::find_shipped(relative).found; }
 
 fs::path scenario_file(const std::string& name_or_path) {
-  const fs::path direct(name_or_path);
-  if (direct.has_extension() || direct.has_parent_path()) {
-    if (!fs::exists(direct)) throw VisionInputError("--scenario: no such file: " + name_or_path);
-    return direct;
-  }
-  fs::path p = shipped_file("scenarios/" + name_or_path + ".toml");
-  if (p.empty()) throw VisionInputError("--scenario: no scenario named \"" + name_or_path + "\" in scenarios/");
-  return p;
+  const files::Lookup l = files::find_scenario(name_or_path);
+  if (l.found.empty()) throw VisionInputError("--scenario: no scenario \"" + name_or_path + "\"" + l.tried_text());
+  return l.found;
 }
 
 world::Pose parse_pose(const std::string& text) {

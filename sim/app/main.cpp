@@ -13,6 +13,7 @@
 
 #include "cli/number_options.hpp"
 #include "cli/version.hpp"
+#include "files/lookup.hpp"
 #include "sim/devices/qemu_backend.hpp"
 #include "sim/devices/qemu_board.hpp"
 #include "sim/devices/simulator.hpp"
@@ -26,12 +27,9 @@ extern "C" void on_signal(int) { g_stop.store(true); }
 namespace fs = std::filesystem;
 
 fs::path find_scenario(const std::string& name) {
-  if (fs::is_regular_file(name)) return name;
-  for (const fs::path& dir : {fs::path("scenarios"), fs::path(WMAZE_SOURCE_DIR) / "scenarios"}) {
-    const fs::path p = dir / (name + ".toml");
-    if (fs::exists(p)) return p;
-  }
-  throw wmaze::world::ScenarioError("--scenario " + name + ": no such file, and no scenarios/" + name + ".toml");
+  const wmaze::files::Lookup l = wmaze::files::find_scenario(name);
+  if (l.found.empty()) throw wmaze::world::ScenarioError("--scenario " + name + ": not found" + l.tried_text());
+  return l.found;
 }
 
 // "pioneer:corrupt=0.01,drop=0.001" -> device and rates.

@@ -20,6 +20,7 @@
 #include "report.hpp"
 #include "reproduce_nonstationary.hpp"
 #include "journal.hpp"
+#include "live_view.hpp"
 #include "run_options.hpp"
 #include "trial_engine.hpp"
 #include "thesis_tables.hpp"
@@ -37,6 +38,7 @@ struct ReproduceArgs {
   bool list = false;  // --list: print the catalogue
   bool json = false;
   JournalOptions journal;
+  view::ViewOptions view;
 };
 
 struct Cell {
@@ -51,13 +53,14 @@ struct Cell {
 // finishes), one SOM per distinct SOM setting, and writes their run folders.
 class Runner {
  public:
-  Runner(std::filesystem::path folder, const JournalOptions& journal)
-      : folder_(std::move(folder)), engine_(folder_, journal, "reproduce") {}
+  Runner(std::filesystem::path folder, const JournalOptions& journal, view::LiveView* live)
+      : folder_(std::move(folder)), engine_(folder_, journal, "reproduce"), live_(live) {}
 
   // False when this process holds only a shard of the trials (nothing to print yet).
   bool run_cells(std::vector<Cell>& cells, const std::string& title) {
     std::vector<RunOptions> options;
     for (const Cell& c : cells) options.push_back(c.options);
+    if (live_ != nullptr && !cells.empty()) show_stage(cells, title);
     const auto results = engine_.run(title, options, "  " + title);
     if (!results) return false;
     for (std::size_t i = 0; i < cells.size(); ++i) {
@@ -70,8 +73,25 @@ class Runner {
   TrialEngine& engine() { return engine_; }
 
  private:
+  // The view shows this stage's trials: the first cell's scenario and SOM (the cells of a stage share them but
+  // for place-cells, whose two cells have SOMs of 4x4 and 8x8).
+  void show_stage(const std::vector<Cell>& cells, const std::string& title) {
+    const Prepared& p = engine_.prepared(cells.front().options);
+    const world::Scenario& s = p.scenario.scenario;
+    view::RunInfo info = live_run_info(cells.front().options, s, "reproduce " + title);
+    int trials = 0;
+    for (const Cell& c : cells) trials += c.options.trials;
+    info.command = "wmaze reproduce " + title + ": " + std::to_string(cells.size()) + " cell(s), " +
+                   std::to_string(trials) + " trials; SOM and node map of cell 0 (" + cells.front().label + ")";
+    info.trials = trials;
+    info.extra["cells"] = nlohmann::json::array();
+    for (const Cell& c : cells) info.extra["cells"].push_back(c.label);
+    live_->stage(s, &p.som.som, info);
+  }
+
   std::filesystem::path folder_;
   TrialEngine engine_;
+  view::LiveView* live_;
 };
 
 std::string fmt(const char* f, double v) {
@@ -305,13 +325,24 @@ int reproduce(const ReproduceArgs& a) {
   if (a.id.empty()) throw UsageError("reproduce: name an experiment or a group (--list shows them)");
   std::vector<std::string> ids = experiments_of(a.id);
   if (ids.empty()) throw UsageError("reproduce: " + unknown_experiment(a.id));
+  if (a.sil && a.id != "lab" && !is_lab_experiment(a.id)) {
+    throw UsageError("--sil: only for lab-single-corner and lab-four-corner");
+  }
+  const std::unique_ptr<view::LiveView> live =
+      start_staged_view(a.view, load_named_scenario(a.base.scenario).scenario, "wmaze reproduce " + a.id);
   if (a.id == "lab") {
     int code = 0;
-    for (const std::string& id : ids) code = std::max(code, reproduce_lab(id, a.trials, a.base, a.out.empty() ? a.out : a.out + "/" + id, a.sil));
+    for (const std::string& id : ids) {
+      code = std::max(code, reproduce_lab(id, a.trials, a.base, a.out.empty() ? a.out : a.out + "/" + id, a.sil, live.get()));
+    }
+    if (live) live->finish();
     return code;
   }
-  if (is_lab_experiment(a.id)) return reproduce_lab(a.id, a.trials, a.base, a.out, a.sil);
-  if (a.sil) throw UsageError("--sil: only for lab-single-corner and lab-four-corner");
+  if (is_lab_experiment(a.id)) {
+    const int code = reproduce_lab(a.id, a.trials, a.base, a.out, a.sil, live.get());
+    if (live) live->finish();
+    return code;
+  }
   if (!a.journal.resume.empty() || !a.journal.shard.empty()) {
     for (const std::string& id : ids) {
       if (is_nonstationary_id(id)) {
@@ -323,7 +354,7 @@ int reproduce(const ReproduceArgs& a) {
   const LoadedScenario scenario = load_named_scenario(a.base.scenario);
   const world::Scenario& s = scenario.scenario;
   const std::filesystem::path folder = journaled_folder(a.journal, a.out, "reproduce-" + a.id);
-  Runner runner(folder, a.journal);
+  Runner runner(folder, a.journal, live.get());
   nlohmann::json all = nlohmann::json::array();
   const auto t0 = std::chrono::steady_clock::now();
   const std::clock_t cpu0 = std::clock();
@@ -377,15 +408,17 @@ int reproduce(const ReproduceArgs& a) {
       all.push_back(pair(runner, a, s, id, "Table 4.7", make(true), make(false),
                          "1,000 training + 1,000 evaluation episodes from two fixed sets of 1,000 uniform random starts"));
     } else if (is_models_id(id)) {
+      if (live) live->unobserved(s, "wmaze reproduce " + id + ": not shown in the view (the pool tasks and model comparisons are not)");
       all.push_back(reproduce_models(id, a.trials, a.base, scenario, folder));
     } else if (is_nonstationary_id(id)) {
-      all.push_back(reproduce_nonstationary(id, a.trials, a.base, scenario, folder));
+      all.push_back(reproduce_nonstationary(id, a.trials, a.base, scenario, folder, live.get()));
     } else {
       throw UsageError("reproduce: " + unknown_experiment(id));
     }
     std::printf("  wall time %.1f s\n\n",
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - c0).count());
   }
+  if (live) live->finish();
   if (runner.engine().sharded()) {
     runner.engine().finish();
     std::printf("shard %s done: its trials are in %s; join the shards with wmaze merge\n",
@@ -422,6 +455,7 @@ void add_reproduce_command(CLI::App& app, std::function<int()>& run_fn) {
   cmd->add_flag("--sil", args->sil,
                 "lab-*: also run the rendered-camera trials over the SIL links (wmaze-sim's ptys and camera socket)");
   add_journal_options(*cmd, args->journal);
+  view::add_view_options(*cmd, args->view);
   cmd->callback([args, &run_fn] { run_fn = [args] { return run_journaled([args] { return reproduce(*args); }); }; });
 }
 

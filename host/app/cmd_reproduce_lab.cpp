@@ -13,6 +13,7 @@
 #endif
 #include "learn/random.hpp"
 #include "lab_reproduce.hpp"
+#include "live_view.hpp"
 #include "progress.hpp"
 #include "rendered_robot.hpp"
 #include "report.hpp"
@@ -66,7 +67,8 @@ RunResult run_rendered(const RunOptions& o, const Prepared& p, bool single_corne
 #ifdef WMAZE_HAS_DEVICES
 // The same trials through wmaze-sim: firmware cores on ptys, the emulated sonar ring and IR board, SIM_SET_POSE
 // starts, every perception an image set from the camera socket through the pipeline (PioneerRobot).
-DeviceRunResult run_over_sil(const RunOptions& o, const Prepared& p, bool single_corner, const experiment::ProgressFn& progress) {
+DeviceRunResult run_over_sil(const RunOptions& o, const Prepared& p, bool single_corner, const experiment::ProgressFn& progress,
+                             const LinkSink& links) {
   Prepared q = p;
   if (single_corner) q.scenario.scenario.starts.resize(1);
   SimProcess sim(sim_program(),
@@ -77,7 +79,7 @@ DeviceRunResult run_over_sil(const RunOptions& o, const Prepared& p, bool single
   d.ir = sim.ir();
   d.camera = sim.camera();
   d.vision = true;
-  DeviceRunResult r = run_on_devices(o, q, d, progress);
+  DeviceRunResult r = run_on_devices(o, q, d, progress, nullptr, links);
   sim.stop();
   return r;
 }
@@ -139,7 +141,8 @@ std::string floor_of(const world::Scenario& s, bool single_corner) {
 
 bool is_lab_experiment(const std::string& id) { return id == "lab-single-corner" || id == "lab-four-corner"; }
 
-int reproduce_lab(const std::string& id, int trials, const RunOptions& base, const std::string& out, bool sil) {
+int reproduce_lab(const std::string& id, int trials, const RunOptions& base, const std::string& out, bool sil,
+                  view::LiveView* live) {
   const bool single = id == "lab-single-corner";
 #ifndef WMAZE_HAS_DEVICES
   if (sil) throw UsageError("--sil: this build has no device clients (host/robot)");
@@ -179,6 +182,13 @@ int reproduce_lab(const std::string& id, int trials, const RunOptions& base, con
   ProgressBar bar("  " + id + " (rendered cameras)");
   std::vector<Variant> variants;
   const auto r0 = std::chrono::steady_clock::now();
+  const auto show = [&](const std::string& what, bool links) {
+    if (live == nullptr) return;
+    view::RunInfo info = live_run_info(o, s, "reproduce " + id + " (" + what + ")", links);
+    if (single) info.extra["starts"] = "the first only";
+    live->stage(s, &p.som.som, info);
+  };
+  show("rendered cameras", false);
   variants.push_back({"rendered cameras + pipeline",
                       run_rendered(o, p, single, vcfg, [&](const experiment::Progress& pr) { bar.update(pr.episodes_done, total); })});
   bar.finish();
@@ -189,7 +199,11 @@ int reproduce_lab(const std::string& id, int trials, const RunOptions& base, con
   if (sil) {
     ProgressBar sil_bar("  " + id + " (over the SIL links)");
     const auto s0 = std::chrono::steady_clock::now();
-    const DeviceRunResult d = run_over_sil(o, p, single, [&](const experiment::Progress& pr) { sil_bar.update(pr.episodes_done, total); });
+    show("over the SIL links", true);
+    LinkSink links;
+    if (live != nullptr) links = [feed = &live->feed()](const view::LinkCounters& c) { feed->set_links(c); };
+    const DeviceRunResult d = run_over_sil(o, p, single, [&](const experiment::Progress& pr) { sil_bar.update(pr.episodes_done, total); },
+                                           links);
     sil_bar.finish();
     char buf[256];
     std::snprintf(buf, sizeof buf, "  over the SIL links: %llu steps, %llu avoidances, %.0f s robot time in %.1f s wall (%.0fx real time), "
@@ -201,8 +215,10 @@ int reproduce_lab(const std::string& id, int trials, const RunOptions& base, con
     variants.push_back({"rendered cameras over the SIL links", d.run});
   }
 #endif
+  show("blob finder", false);
   variants.push_back({"blob finder (same robot, no images)", run_blob_finder(o, p, single)});
   constexpr int kRandomWalkEpisodes = 400;
+  if (live != nullptr) live->unobserved(s, "wmaze reproduce " + id + ": the random walk is not shown");
   const RunResult walk = run_random_walk(o, p, single, kRandomWalkEpisodes);
   experiment::write_run_folder(folder / "rendered", variants[0].result.config, variants[0].result.result, run_extra(o, p));
   for (std::size_t v = 1; v < variants.size(); ++v) {

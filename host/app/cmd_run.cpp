@@ -45,7 +45,9 @@ int run_devices(const RunArgs& a, const std::string& label) {
               << std::flush;
   }
   const Prepared p = prepare(a.run, scenario);
-  std::unique_ptr<view::LiveView> live = start_live_view(a.view, a.run, p, label);
+  std::unique_ptr<view::LiveView> live = start_live_view(a.view, a.run, p, label, true);
+  LinkSink links;
+  if (live) links = [feed = &live->feed()](const view::LinkCounters& c) { feed->set_links(c); };
   ProgressBar bar("  " + label);
   const auto extra = [&](const DeviceRunResult& r) {
     nlohmann::json e = run_extra(a.run, p);
@@ -72,7 +74,7 @@ int run_devices(const RunArgs& a, const std::string& label) {
   try {
     r = run_on_devices(a.run, p, a.devices, [&bar](const experiment::Progress& pr) {
       bar.update(pr.episodes_done, pr.episodes_total);
-    }, &finished);
+    }, &finished, links);
   } catch (const robot::LinkError& e) {
     // Before the run: a port that opened but has no working device behind it (no answer to SYNC0, no SIP
     // stream), like one that cannot be opened: 2. Once episodes ran: 1 (failed() decides).

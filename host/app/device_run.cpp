@@ -144,24 +144,32 @@ std::unique_ptr<PipelinePerception> camera_perception(const DeviceOptions& d, co
   return std::make_unique<PipelinePerception>(config, std::move(sources), calibrations);
 }
 
-// The one robot, handed to the experiment for each trial in turn (threads = 1).
+// The one robot, handed to the experiment for each trial in turn (threads = 1); after each action it tells `after_act`.
 class RobotRef final : public experiment::Robot {
  public:
-  explicit RobotRef(experiment::Robot& r) : r_(&r) {}
+  RobotRef(experiment::Robot& r, const std::function<void()>& after_act) : r_(&r), after_act_(&after_act) {}
   [[nodiscard]] int perception_size() const override { return r_->perception_size(); }
   void perceive(Eigen::VectorXf& out) override { r_->perceive(out); }
-  experiment::StepOutcome act(int action) override { return r_->act(action); }
-  void start_episode(const experiment::Pose& start) override { r_->start_episode(start); }
+  experiment::StepOutcome act(int action) override {
+    const experiment::StepOutcome o = r_->act(action);
+    if (*after_act_) (*after_act_)();
+    return o;
+  }
+  void start_episode(const experiment::Pose& start) override {
+    r_->start_episode(start);
+    if (*after_act_) (*after_act_)();
+  }
   [[nodiscard]] experiment::Pose pose() const override { return r_->pose(); }
 
  private:
   experiment::Robot* r_;
+  const std::function<void()>* after_act_;
 };
 
 }  // namespace
 
 DeviceRunResult run_on_devices(const RunOptions& o, const Prepared& p, const DeviceOptions& d,
-                               const experiment::ProgressFn& progress, DeviceRunResult* finished) {
+                               const experiment::ProgressFn& progress, DeviceRunResult* finished, const LinkSink& links) {
   const world::Scenario& s = p.scenario.scenario;
   // Real (or replayed) cameras through the pipeline; checked before any device is opened.
   std::unique_ptr<PipelinePerception> pipeline;
@@ -219,8 +227,27 @@ DeviceRunResult run_on_devices(const RunOptions& o, const Prepared& p, const Dev
   r.run.config.episode_redos = d.episode_redos;
   const double robot0 = arcos.state().robot_time_s;
   const auto wall0 = std::chrono::steady_clock::now();
-  const experiment::RobotFactory factory = [&pioneer](int) -> std::unique_ptr<experiment::Robot> {
-    return std::make_unique<RobotRef>(pioneer);
+  // The links as the devices report them: counters of both clients, the latest sonar ranges, the IR level.
+  std::function<void()> report;
+  if (links) {
+    report = [&] {
+      view::LinkCounters c;
+      const robot::LinkStats a = arcos.stats();
+      const robot::LinkStats b = ir.stats();
+      c.frames = static_cast<std::int64_t>(a.frames + b.frames);
+      c.pioneer_frames = static_cast<std::int64_t>(a.frames);
+      c.ir_frames = static_cast<std::int64_t>(b.frames);
+      c.rejected = static_cast<std::int64_t>(a.rejected_bytes + b.rejected_bytes);
+      c.reconnects = static_cast<std::int64_t>(pioneer.reconnects());
+      const robot::ArcosState& st = arcos.state();
+      c.sonar_m.assign(st.sonar_m.begin(), st.sonar_m.end());
+      c.ir = ir.state().detected ? 1 : 0;
+      c.ir_events = static_cast<std::int64_t>(ir.state().platform_events);
+      links(c);
+    };
+  }
+  const experiment::RobotFactory factory = [&pioneer, &report](int) -> std::unique_ptr<experiment::Robot> {
+    return std::make_unique<RobotRef>(pioneer, report);
   };
   // Summaries and counters, also for a run that gave up (of what it finished).
   const auto fill = [&](DeviceRunResult& out) {

@@ -8,6 +8,7 @@
 #include "robot/arcos_client.hpp"
 #include "robot/ir_client.hpp"
 #include "run_options.hpp"
+#include "view/feed.hpp"
 
 namespace wmaze::app {
 
@@ -48,13 +49,16 @@ struct DeviceRunResult {
   std::string fault;  // when the run gave up: why (the result then holds the episodes finished before)
 };
 
+// Gets the links' counters, the sonar ranges and the IR level after every action (the live view's link panel).
+using LinkSink = std::function<void(const view::LinkCounters&)>;
+
 // Connects both clients and the camera, runs the experiment (one robot, so trials run one after another),
 // disconnects. Every episode is checked (found in fewer moves than the geometric floor from its start: a fault);
 // a faulty one is run again up to d.episode_redos times. Throws robot::LinkError / io::IoError / UsageError /
 // experiment::EpisodeFault; when the run had started, *finished (if given) gets what it finished and the counters.
 [[nodiscard]] DeviceRunResult run_on_devices(const RunOptions& o, const Prepared& p, const DeviceOptions& d,
                                              const experiment::ProgressFn& progress = {},
-                                             DeviceRunResult* finished = nullptr);
+                                             DeviceRunResult* finished = nullptr, const LinkSink& links = {});
 
 // The episode check of a scenario: "found in M moves, below the floor of F from (x, y)" or empty.
 [[nodiscard]] experiment::EpisodeCheck floor_check(const world::Scenario& s);

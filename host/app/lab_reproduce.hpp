@@ -4,6 +4,7 @@
 #include <string>
 
 #include "run_options.hpp"
+#include "view/live.hpp"
 
 namespace wmaze::app {
 
@@ -11,6 +12,8 @@ namespace wmaze::app {
 // Runs it and prints before/after evaluation beside the thesis' table; trials 0 means the default. With sil, the
 // rendered-camera runs are also made over the SIL links: wmaze-sim (next to the program) on ptys, its camera
 // socket's images through the pipeline (wmaze sim-run --vision), one trial after another.
-int reproduce_lab(const std::string& id, int trials, const RunOptions& base, const std::string& out, bool sil = false);
+// live: the view to show each run in (nullptr: none).
+int reproduce_lab(const std::string& id, int trials, const RunOptions& base, const std::string& out, bool sil = false,
+                  view::LiveView* live = nullptr);
 
 }  // namespace wmaze::app

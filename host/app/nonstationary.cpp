@@ -97,6 +97,7 @@ experiment::ExperimentResult NsRunner::run_config(const experiment::ExperimentCo
     return std::make_unique<SimRobot>(
         s, learn::split_seed(seed, static_cast<std::uint64_t>(trial), learn::Stream::sensor_noise));
   };
+  if (before_run_) before_run_(c, what);
   ProgressBar bar("  " + what);
   return experiment::run_experiment(c, factory, prepared_.state_function(),
                                     [&](const experiment::Progress& p) { bar.update(p.episodes_done, p.episodes_total); });

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <optional>
 #include <string>
@@ -74,6 +75,10 @@ class NsRunner {
 
   NsResult run(const NsSpec& spec);
   [[nodiscard]] const Prepared& prepared() const { return prepared_; }
+  // Called before each run of trials with its configuration and what it is (the live view shows each).
+  void set_before_run(std::function<void(const experiment::ExperimentConfig&, const std::string&)> f) {
+    before_run_ = std::move(f);
+  }
   [[nodiscard]] const RunOptions& options() const { return base_; }
   // Writes folder/<slug>/ (the learner's run folder, phases.json, baseline-<k>/ run folders).
   void write(const std::filesystem::path& folder, const NsResult& r);
@@ -86,6 +91,7 @@ class NsRunner {
   RunOptions base_;
   Prepared prepared_;
   std::map<std::tuple<double, double, int, int>, Baseline> baselines_;
+  std::function<void(const experiment::ExperimentConfig&, const std::string&)> before_run_;
 };
 
 // Trial-mean moves per training episode, and a trailing moving average (window w, partial at the start).

@@ -447,12 +447,26 @@ const std::vector<std::string>& nonstationary_ids() { return kIds; }
 bool is_nonstationary_id(const std::string& id) { return std::find(kIds.begin(), kIds.end(), id) != kIds.end(); }
 
 nlohmann::json reproduce_nonstationary(const std::string& id, int trials, const RunOptions& base,
-                                       const LoadedScenario& scenario, const std::filesystem::path& folder) {
+                                       const LoadedScenario& scenario, const std::filesystem::path& folder,
+                                       view::LiveView* live) {
   NsRunner runner(base, scenario);
+  if (live != nullptr) {
+    runner.set_before_run([live, &runner, id](const experiment::ExperimentConfig& c, const std::string& what) {
+      const Prepared& p = runner.prepared();
+      view::RunInfo info;
+      info.command = "wmaze reproduce " + id + ": " + what + ", " + std::to_string(c.trials) + " trial(s) of " +
+                     std::to_string(c.training_episodes) + " training episodes";
+      info.trials = c.trials;
+      info.episodes_per_trial = c.training_episodes + c.evaluation_episodes * (c.untrained_level ? 2 : 1);
+      info.extra = {{"seed", c.seed}};
+      live->stage(p.scenario.scenario, &p.som.som, info);
+    });
+  }
   const std::filesystem::path dir = folder / id;
   std::filesystem::create_directories(dir);
   nlohmann::json result;
   if (id == "mlp") {
+    if (live != nullptr) live->unobserved(runner.prepared().scenario.scenario, "wmaze reproduce mlp: not shown in the view");
     result = mlp(runner, dir, trials);
   } else {
     Context c{runner, dir, trials};

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "run_options.hpp"
+#include "view/live.hpp"
 
 namespace wmaze::app {
 
@@ -15,8 +16,10 @@ namespace wmaze::app {
 [[nodiscard]] const std::vector<std::string>& nonstationary_ids();
 [[nodiscard]] bool is_nonstationary_id(const std::string& id);
 // Runs one id (trials 0: the thesis' counts), prints its tables and verdicts, writes folder/<id>/... and the plots.
+// live: the view that shows each run of trials (nullptr: none).
 [[nodiscard]] nlohmann::json reproduce_nonstationary(const std::string& id, int trials, const RunOptions& base,
                                                      const LoadedScenario& scenario,
-                                                     const std::filesystem::path& folder);
+                                                     const std::filesystem::path& folder,
+                                                     view::LiveView* live = nullptr);
 
 }  // namespace wmaze::app

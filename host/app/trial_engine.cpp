@@ -15,6 +15,7 @@
 
 #include "cli/numbers.hpp"
 #include "cli/version.hpp"
+#include "experiment/observer.hpp"
 #include "journal.hpp"
 #include "learn/random.hpp"
 #include "progress.hpp"
@@ -557,11 +558,14 @@ std::optional<std::vector<RunResult>> TrialEngine::run(const std::string& stage,
       const UnitRun ur = unit_run(o, u.trial);
       const CellRun& cr = runs.at({u.cell, ur.pair});
       experiment::TrialResult r;
+      experiment::set_observed_unit({u.cell, u.trial});  // for the live view: which trial of which cell this is
       try {
         r = run_one(ur.options, *cr.prepared, *cr.config, *cr.state, ur.trial, on_episode);
       } catch (const StopNow&) {
+        experiment::set_observed_unit({});
         return;  // the second signal: this trial is dropped, the journal keeps the finished ones
       }
+      experiment::set_observed_unit({});
       number_as(r, u.trial);
       running_episodes -= episodes_of(o);
       keep(u, std::move(r), nullptr);

@@ -36,6 +36,16 @@ class EpisodeObserver {
   virtual void end_episode(const EpisodeRecord& record) = 0;
 };
 
+// Which unit of a many-cell run the calling thread runs (the trial engine sets it before each trial): the cell, and
+// the trial as the run numbers it (with --som-seeds the experiment's own trial number repeats across SOMs). An
+// observer tells the trials apart by it; {-1, -1} (the default) when nobody set it: the experiment's trial counts.
+struct ObservedUnit {
+  int cell = -1;
+  int trial = -1;
+};
+void set_observed_unit(ObservedUnit unit) noexcept;
+[[nodiscard]] ObservedUnit observed_unit() noexcept;
+
 // nullptr removes the observer. Not to be changed while a run is under way.
 void set_episode_observer(EpisodeObserver* observer) noexcept;
 [[nodiscard]] EpisodeObserver* episode_observer() noexcept;

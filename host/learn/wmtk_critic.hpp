@@ -89,6 +89,8 @@ class WmtkCritic {
   [[nodiscard]] int held() const noexcept { return held_; }
   [[nodiscard]] double last_reward() const noexcept { return r_prev_; }
   [[nodiscard]] double td_error() const noexcept { return td_error_; }
+  // Inputs with a non-zero eligibility trace (the live view shows it).
+  [[nodiscard]] std::size_t trace_length() const noexcept { return trace_.active(); }
   [[nodiscard]] double value_of_chosen_pre_update() const noexcept { return value_new_pre_; }
   [[nodiscard]] double value_old() const noexcept { return value_old_; }
   [[nodiscard]] bool explored() const noexcept { return explored_; }

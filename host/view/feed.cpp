@@ -2,6 +2,7 @@
 #include "feed.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <thread>
 
 #include "learn/fmd_learner.hpp"
@@ -26,10 +27,14 @@ std::int64_t unix_ms() {
 
 // The greedy action and its value per state, for the learners with a table or a critic over the SOM's states to
 // ask (WMtk, naive Q, SR over SOM nodes; the place-cell learners have no per-node values).
+const learn::WmtkCritic* critic_of(const learn::Learner& learner) {
+  if (const auto* w = dynamic_cast<const learn::WmtkLearner*>(&learner)) return &w->critic();
+  if (const auto* n = dynamic_cast<const learn::NonStationaryLearner*>(&learner)) return &n->critic();
+  return nullptr;
+}
+
 void read_values(const learn::Learner& learner, int states, std::vector<int>& greedy, std::vector<float>& value) {
-  const learn::WmtkCritic* critic = nullptr;
-  if (const auto* w = dynamic_cast<const learn::WmtkLearner*>(&learner)) critic = &w->critic();
-  if (const auto* n = dynamic_cast<const learn::NonStationaryLearner*>(&learner)) critic = &n->critic();
+  const learn::WmtkCritic* critic = critic_of(learner);
   const auto* q = dynamic_cast<const learn::NaiveQLearner*>(&learner);
   const auto* sr = dynamic_cast<const learn::SrLearner*>(&learner);
   if (sr != nullptr && sr->over_place_cells()) sr = nullptr;
@@ -62,18 +67,31 @@ LiveFeed::LiveFeed(int episodes_per_trial, double platform_x_m, double platform_
   sample_.platform_y_m = platform_y_m;
 }
 
+namespace {
+// The trial of the calling thread as the view counts it: (cell, trial) of the unit the trial engine set, else the
+// experiment's own trial number.
+std::pair<int, int> unit_of(int trial) {
+  const experiment::ObservedUnit u = experiment::observed_unit();
+  return u.trial >= 0 ? std::pair{std::max(u.cell, 0), u.trial} : std::pair{0, trial};
+}
+}  // namespace
+
 void LiveFeed::begin_episode(const experiment::EpisodeContext& context) {
+  const std::pair<int, int> unit = unit_of(context.trial);
   {
     const std::scoped_lock lock(follow_mutex_);
-    const auto done = [this](int trial) {
-      return trial >= 0 && static_cast<std::size_t>(trial) < episodes_of_trial_.size() &&
-             episodes_of_trial_[static_cast<std::size_t>(trial)] >= episodes_per_trial_;
+    const auto done = [this](const std::pair<int, int>& u) {
+      const auto it = episodes_of_trial_.find(u);
+      return it != episodes_of_trial_.end() && it->second >= episodes_per_trial_;
     };
-    if (followed_trial_ < 0 || done(followed_trial_)) followed_trial_ = context.trial;
-    this_thread_followed = context.trial == followed_trial_;
+    if (followed_.second < 0 || done(followed_)) followed_ = unit;
+    this_thread_followed = unit == followed_;
   }
   if (!this_thread_followed) return;
+  if (unit != std::pair{cell_, context_.trial}) watched_learner_ = nullptr;  // another trial: another learner
   context_ = context;
+  context_.trial = unit.second;
+  cell_ = unit.first;
   if (!std::isnan(context.goal_x_m)) {
     platform_x_m_ = context.goal_x_m;
     platform_y_m_ = context.goal_y_m;
@@ -128,6 +146,7 @@ void LiveFeed::decision(experiment::Robot& robot, const learn::Learner& learner,
   }
   ++step_;
   if (!watched) return;  // nobody looks: a page that connects later sees the next decisions and every episode
+  note_learner(learner);
   const experiment::Pose p = robot.pose();
   trail_.push_back({static_cast<float>(p.x_m), static_cast<float>(p.y_m)});
   // ~30 samples a second; every decision when the run is slowed down or single-stepped.
@@ -144,6 +163,7 @@ void LiveFeed::publish(experiment::Robot& robot, const learn::Learner& learner, 
   LiveSample& s = sample_;
   s.version = next_version_++;
   s.published_unix_ms = unix_ms();
+  s.cell = cell_;
   s.trial = context_.trial;
   s.phase = static_cast<int>(context_.phase);
   s.episode = context_.episode;
@@ -157,9 +177,65 @@ void LiveFeed::publish(experiment::Robot& robot, const learn::Learner& learner, 
   s.platform_x_m = platform_x_m_;
   s.platform_y_m = platform_y_m_;
   read_values(learner, nodes_, s.greedy, s.value);
+  const learn::WmtkCritic* critic = critic_of(learner);
+  s.trace_length = critic != nullptr ? static_cast<int>(critic->trace_length()) : -1;
+  s.td_error = critic != nullptr ? critic->td_error() : NAN;
+  const auto* ns = dynamic_cast<const learn::NonStationaryLearner*>(&learner);
+  s.forgetting = ns != nullptr ? ns->forgetting_factor() : NAN;
+}
+
+void LiveFeed::add_event(const std::string& kind, const std::string& text) {
+  LearnerEvent e{0, context_.trial, static_cast<int>(context_.phase), context_.episode, step_, kind, text};
+  const std::scoped_lock lock(sample_mutex_);  // only when something happened: rare, waiting here is fine
+  e.serial = ++event_serial_;
+  events_.push_back(std::move(e));
+  if (events_.size() > kKeptEvents) events_.erase(events_.begin());
+}
+
+// Called at every decision of the trial shown while a client looks: compares the learner with the last decision.
+void LiveFeed::note_learner(const learn::Learner& learner) {
+  const auto* ns = dynamic_cast<const learn::NonStationaryLearner*>(&learner);
+  if (&learner != watched_learner_) {  // another trial's learner (or a redone episode's copy): a new baseline
+    watched_learner_ = &learner;
+    last_forgetting_ = ns != nullptr ? ns->forgetting_factor() : 0.0;
+    last_resets_ = ns != nullptr ? ns->resets() : 0;
+    last_alarms_ = ns != nullptr ? ns->alarms() : 0;
+    return;
+  }
+  char text[160];
+  if (ns == nullptr) return;
+  // f_p is worked out once an episode; its value is in every sample, its switching on and off are events.
+  const double f = ns->forgetting_factor();
+  if ((f > 0.0) != (last_forgetting_ > 0.0)) {
+    if (f > 0.0) {
+      std::snprintf(text, sizeof text, "forgetting on: f_p = %.4f (short-term reward below the long-term one)", f);
+    } else {
+      std::snprintf(text, sizeof text, "forgetting off (f_p was %.4f)", last_forgetting_);
+    }
+    add_event("forgetting", text);
+  }
+  last_forgetting_ = f;
+  if (ns->resets() != last_resets_) {
+    add_event("reset", "weights reset to the trial's initial ones (short-term reward fell below the long-term)");
+    last_resets_ = ns->resets();
+  }
+  if (ns->alarms() != last_alarms_) {
+    std::snprintf(text, sizeof text, "change-point alarm (CUSUM %.1f): every weight decayed towards mu once", ns->cusum());
+    add_event("alarm", text);
+    last_alarms_ = ns->alarms();
+  }
+}
+
+std::uint64_t LiveFeed::copy_events(std::uint64_t after, std::vector<LearnerEvent>& out) const {
+  const std::scoped_lock lock(sample_mutex_);
+  for (const LearnerEvent& e : events_) {
+    if (e.serial > after) out.push_back(e);
+  }
+  return event_serial_;
 }
 
 void LiveFeed::end_episode(const experiment::EpisodeRecord& record) {
+  const std::pair<int, int> unit = unit_of(record.trial);
   // The trail first: once the count below says the trial shown is done, another thread may take over trail_.
   if (this_thread_followed) {
     const std::scoped_lock lock(sample_mutex_);  // once an episode: waiting here is as cheap as the copy
@@ -169,14 +245,12 @@ void LiveFeed::end_episode(const experiment::EpisodeRecord& record) {
   }
   {
     const std::scoped_lock lock(episodes_mutex_);
-    episodes_.push_back({record.trial, static_cast<int>(record.phase), record.episode, record.start_index,
+    episodes_.push_back({unit.first, unit.second, static_cast<int>(record.phase), record.episode, record.start_index,
                          record.moves, record.found, record.goal_segment});
   }
   const std::scoped_lock lock(follow_mutex_);
-  const auto t = static_cast<std::size_t>(record.trial);
-  if (episodes_of_trial_.size() <= t) episodes_of_trial_.resize(t + 1, 0);
-  ++episodes_of_trial_[t];
-  if (static_cast<int>(record.trial) == followed_trial_ && episodes_of_trial_[t] >= episodes_per_trial_) {
+  const int n = ++episodes_of_trial_[unit];
+  if (unit == followed_ && n >= episodes_per_trial_) {
     this_thread_followed = false;  // this thread touches the shown trial's state no more
   }
 }
@@ -240,6 +314,31 @@ void LiveFeed::move_platform(double x_m, double y_m) {
   request_x_m_ = x_m;
   request_y_m_ = y_m;
   platform_request_ = true;
+}
+
+void LiveFeed::restart(int episodes_per_trial, double platform_x_m, double platform_y_m, int nodes) {
+  {
+    const std::scoped_lock lock(follow_mutex_);
+    episodes_per_trial_ = episodes_per_trial;
+    nodes_ = nodes;
+    followed_ = {-1, -1};
+    episodes_of_trial_.clear();
+  }
+  platform_x_m_ = platform_x_m;
+  platform_y_m_ = platform_y_m;
+  last_publish_ = {};
+  {
+    const std::scoped_lock lock(sample_mutex_);
+    sample_ = LiveSample{};  // version 0: nothing published in this stage yet (next_version_ goes on rising)
+    sample_.platform_x_m = platform_x_m;
+    sample_.platform_y_m = platform_y_m;
+    recent_trails_.clear();
+    ++trails_version_;
+    events_.clear();
+  }
+  watched_learner_ = nullptr;
+  const std::scoped_lock lock(episodes_mutex_);
+  episodes_.clear();
 }
 
 void LiveFeed::mark_finished() {

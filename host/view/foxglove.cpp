@@ -96,6 +96,16 @@ const std::vector<ChannelInfo>& channels() {
                {"action", integer()},
                {"greedy_action", array_of(integer())},
                {"greedy_value", array_of(number())}})},
+      {Channel::links, "/wmaze/links", "wmaze.LinkState",
+       object({{"timestamp", time_schema()},
+               {"frames", integer()},
+               {"pioneer_frames", integer()},
+               {"ir_frames", integer()},
+               {"rejected_bytes", integer()},
+               {"reconnects", integer()},
+               {"sonar_m", array_of({{"type", {"number", "null"}}})},
+               {"ir_platform", {{"type", "boolean"}}},
+               {"ir_events", integer()}})},
   };
   return list;
 }
@@ -142,9 +152,10 @@ json server_info(const std::string& name) {
           {"metadata", {{"program", "wmaze"}}}};
 }
 
-json advertise() {
+json advertise(bool with_links) {
   json list = json::array();
   for (const ChannelInfo& c : channels()) {
+    if (c.id == Channel::links && !with_links) continue;
     list.push_back({{"id", static_cast<std::uint32_t>(c.id)},
                     {"topic", c.topic},
                     {"encoding", "json"},
@@ -155,7 +166,8 @@ json advertise() {
   return {{"op", "advertise"}, {"channels", list}};
 }
 
-bool known_channel(std::uint32_t id) {
+bool known_channel(std::uint32_t id, bool with_links) {
+  if (id == static_cast<std::uint32_t>(Channel::links) && !with_links) return false;
   for (const ChannelInfo& c : channels()) {
     if (static_cast<std::uint32_t>(c.id) == id) return true;
   }
@@ -254,6 +266,15 @@ std::string som_message(const LiveSample& s, std::uint64_t ns) {
   return json{{"timestamp", stamp(ns)}, {"trial", s.trial},   {"phase", phase_name(s.phase)},
               {"episode", s.episode},    {"step", s.step},     {"node", s.node},
               {"action", s.action},      {"greedy_action", s.greedy}, {"greedy_value", s.value}}
+      .dump();
+}
+
+std::string links_message(const LinkCounters& l, std::uint64_t ns) {
+  json sonar = json::array();
+  for (const float r : l.sonar_m) sonar.push_back(std::isfinite(r) ? json(r) : json(nullptr));  // null: no echo yet
+  return json{{"timestamp", stamp(ns)},          {"frames", l.frames},         {"pioneer_frames", l.pioneer_frames},
+              {"ir_frames", l.ir_frames},        {"rejected_bytes", l.rejected}, {"reconnects", l.reconnects},
+              {"sonar_m", sonar},                {"ir_platform", l.ir == 1},   {"ir_events", l.ir_events}}
       .dump();
 }
 

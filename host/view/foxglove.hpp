@@ -14,12 +14,13 @@ namespace wmaze::view::foxglove {
 
 inline constexpr std::string_view kSubprotocol = "foxglove.websocket.v1";
 
-enum class Channel : std::uint32_t { pose = 1, scene = 2, learning = 3, perception = 4, som = 5 };
+enum class Channel : std::uint32_t { pose = 1, scene = 2, learning = 3, perception = 4, som = 5, links = 6 };
 
 // {"op":"serverInfo",...} and {"op":"advertise","channels":[...]}.
 [[nodiscard]] nlohmann::json server_info(const std::string& name);
-[[nodiscard]] nlohmann::json advertise();
-[[nodiscard]] bool known_channel(std::uint32_t id);
+// with_links: also the link channel (runs over serial links: sim-run, run, reproduce --sil).
+[[nodiscard]] nlohmann::json advertise(bool with_links);
+[[nodiscard]] bool known_channel(std::uint32_t id, bool with_links);
 
 // Message payloads (JSON text), each after its channel's schema.
 [[nodiscard]] std::string pose_message(const LiveSample& s, std::uint64_t stamp_ns);
@@ -30,6 +31,7 @@ enum class Channel : std::uint32_t { pose = 1, scene = 2, learning = 3, percepti
                                            std::uint64_t stamp_ns);
 [[nodiscard]] std::string perception_message(const LiveSample& s, int bins_per_camera, std::uint64_t stamp_ns);
 [[nodiscard]] std::string som_message(const LiveSample& s, std::uint64_t stamp_ns);
+[[nodiscard]] std::string links_message(const LinkCounters& l, std::uint64_t stamp_ns);
 
 // A binary MESSAGE_DATA frame: opcode 1, subscription id (uint32 LE), timestamp in ns (uint64 LE), payload.
 [[nodiscard]] std::string message_data(std::uint32_t subscription, std::uint64_t stamp_ns, std::string_view payload);

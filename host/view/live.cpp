@@ -38,6 +38,7 @@ nlohmann::json live_hello(const world::Scenario& scenario, const learn::Som* som
                           {"scene", scene_json(scenario)},
                           {"run", {{"trials", run.trials}, {"episodes_per_trial", run.episodes_per_trial}}}};
   for (const auto& [key, value] : run.extra.items()) hello["run"][key] = value;
+  if (run.links) hello["links"] = true;
   if (som != nullptr) {
     hello["som"] = {{"width", som->width()}, {"height", som->height()}, {"nodes", som->nodes()}};
     hello["map"] = to_json(node_map(scenario, *som));
@@ -77,6 +78,22 @@ void LiveView::finish() {
   experiment::set_episode_observer(nullptr);
   feed_->mark_finished();
   server_->flush(std::chrono::milliseconds(200));
+}
+
+void LiveView::stage(const world::Scenario& scenario, const learn::Som* som, const RunInfo& run) {
+  experiment::set_episode_observer(nullptr);
+  feed_->restart(run.episodes_per_trial, scenario.platform.centre.x, scenario.platform.centre.y,
+                 som != nullptr ? som->nodes() : 0);
+  server_->restart(live_hello(scenario, som, run));
+  experiment::set_episode_observer(feed_.get());
+}
+
+void LiveView::unobserved(const world::Scenario& scenario, const std::string& why) {
+  experiment::set_episode_observer(nullptr);
+  feed_->restart(0, scenario.platform.centre.x, scenario.platform.centre.y, 0);
+  RunInfo info;
+  info.command = why;
+  server_->restart(live_hello(scenario, nullptr, info));
 }
 
 LiveView::~LiveView() {

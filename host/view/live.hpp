@@ -29,6 +29,7 @@ struct RunInfo {
   std::string command;
   int trials = 1;
   int episodes_per_trial = 0;
+  bool links = false;  // over serial links (sim-run, run, reproduce --sil): link counters, sonar and IR to show
   nlohmann::json extra = nlohmann::json::object();
 };
 
@@ -46,6 +47,11 @@ class LiveView {
   [[nodiscard]] Server& server() { return *server_; }
   // The run is over (before the results are printed): the pages see it finished.
   void finish();
+  // Many-stage runs (reproduce): the trials that follow are of another stage (its scenario, SOM and cells); the
+  // pages start again with it. Between two stages only.
+  void stage(const world::Scenario& scenario, const learn::Som* som, const RunInfo& run);
+  // What follows is not shown (a stage that does not run through the observer's trials); `why` is on the page.
+  void unobserved(const world::Scenario& scenario, const std::string& why);
 
  private:
   ViewOptions options_;

@@ -5,6 +5,7 @@
 #include <map>
 #include <numbers>
 
+#include "sim/world/avoidance.hpp"
 #include "sim/world/world.hpp"
 
 namespace wmaze::view {
@@ -24,6 +25,9 @@ nlohmann::json scene_json(const world::Scenario& s) {
   for (const world::Pose& p : s.starts) starts.push_back({p.x_m, p.y_m, p.heading_rad});
   nlohmann::json cameras = nlohmann::json::array();
   for (const world::Camera& c : s.cameras) cameras.push_back({{"heading_rad", c.heading_rad}, {"fov_rad", c.fov_rad}});
+  // The P3-DX sonar ring in the robot's frame, for the rays of runs over serial links.
+  nlohmann::json sonars = nlohmann::json::array();
+  for (const world::SonarMount& m : world::kP3dxSonars) sonars.push_back({m.x_m, m.y_m, m.heading_rad});
   const world::Vec2 lo = s.min_corner();
   const world::Vec2 hi = s.max_corner();
   const auto bins = s.bins_per_colour();
@@ -40,6 +44,7 @@ nlohmann::json scene_json(const world::Scenario& s) {
           {"platform", {{"centre", {s.platform.centre.x, s.platform.centre.y}}, {"radius_m", s.platform.radius_m}}},
           {"starts", starts},
           {"robot_radius_m", s.robot_radius_m},
+          {"sonars", sonars},
           {"cameras", cameras},
           {"bins_per_camera", s.bins_per_camera()},
           {"bin_colours", colours},

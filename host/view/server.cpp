@@ -3,12 +3,15 @@
 #include "server.hpp"
 
 #include <boost/asio/ip/tcp.hpp>
+#include <boost/asio/post.hpp>
 #include <boost/asio/steady_timer.hpp>
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
 #include <boost/beast/websocket.hpp>
+#include <cmath>
 #include <condition_variable>
 #include <deque>
+#include <future>
 #include <map>
 #include <mutex>
 #include <stdexcept>
@@ -62,7 +65,7 @@ json trail_json(const std::vector<TrailPoint>& t) {
 }
 
 json episode_json(const EpisodeRow& r) {
-  return {r.trial, r.phase, r.episode, r.start_index, r.moves, r.found ? 1 : 0, r.goal_segment};
+  return {r.trial, r.phase, r.episode, r.start_index, r.moves, r.found ? 1 : 0, r.goal_segment, r.cell};
 }
 
 }  // namespace
@@ -97,22 +100,33 @@ struct Server::Impl {
   std::vector<std::vector<TrailPoint>> trails;
   std::uint64_t trails_version = 0;
   json state;  // the part of the page message every page shares, rebuilt when the sample changes
-  std::uint64_t state_version = 0;
+  std::uint64_t state_version = 0;  // counts the rebuilds of `state`
+  std::uint64_t built_from = ~std::uint64_t{0};  // the sample version and flags `state` was built from
   int bins_per_camera = 18;
+  bool with_links = false;  // a run over serial links: the page and Foxglove get the link counters
+  std::optional<LinkCounters> links;
+  std::uint64_t links_version = 0;  // counts the changes of `links`
+  std::vector<LearnerEvent> events;  // the last LiveFeed::kKeptEvents
+  std::uint64_t events_serial = 0;
 
   mutable std::mutex stats_mutex;
   std::condition_variable client_seen;
   ServerStats counters;
+  std::chrono::steady_clock::time_point first_page{};  // when the first page connected (under stats_mutex)
 
   void count(std::int64_t ServerStats::*field, std::int64_t n = 1) {
     const std::scoped_lock lock(stats_mutex);
     counters.*field += n;
-    if (field == &ServerStats::pages || field == &ServerStats::foxglove) client_seen.notify_all();
+    if (field == &ServerStats::pages && counters.pages == 1) first_page = std::chrono::steady_clock::now();
+    if (field == &ServerStats::pages || field == &ServerStats::foxglove || field == &ServerStats::ready_pages) {
+      client_seen.notify_all();
+    }
   }
 
   void accept();
   void tick();
   void refresh();
+  void restart(json new_hello);  // on the io thread
 };
 
 // One connection slot: counted while the HTTP or WebSocket session holding it lives.
@@ -190,7 +204,7 @@ struct Session : std::enable_shared_from_this<Session> {
     if (foxglove) {
       server.count(&ServerStats::foxglove);
       send(std::make_shared<const std::string>(foxglove::server_info("wmaze view").dump()), false, true);
-      send(std::make_shared<const std::string>(foxglove::advertise().dump()), false, true);
+      send(std::make_shared<const std::string>(foxglove::advertise(server.with_links).dump()), false, true);
     } else {
       server.count(&ServerStats::pages);
       send(std::make_shared<const std::string>(server.hello_text), false, true);
@@ -255,6 +269,8 @@ struct Session : std::enable_shared_from_this<Session> {
     } else if (op == "move_platform" && m.contains("x_m") && m["x_m"].is_number() && m.contains("y_m") &&
                m["y_m"].is_number()) {
       feed->move_platform(m["x_m"].get<double>(), m["y_m"].get<double>());
+    } else if (op == "ready") {
+      server.count(&ServerStats::ready_pages);
     } else if (op == "ping") {
       send(std::make_shared<const std::string>(json{{"type", "pong"}, {"id", m.value("id", 0)}}.dump()), false, true);
     }
@@ -269,7 +285,7 @@ struct Session : std::enable_shared_from_this<Session> {
           continue;
         }
         const auto channel = s["channelId"].get<std::uint32_t>();
-        if (!foxglove::known_channel(channel)) continue;
+        if (!foxglove::known_channel(channel, server.with_links)) continue;
         const auto id = s["id"].get<std::uint32_t>();
         subscriptions[id] = channel;
         sent_version[id] = 0;
@@ -316,6 +332,16 @@ struct Session : std::enable_shared_from_this<Session> {
                      self->server.count(&ServerStats::frames_sent);
                      self->write_next();
                    });
+  }
+
+  // A new stage of the run (Server::restart): the page starts again from the new hello.
+  void restart() {
+    seen_state = 0;
+    seen_trails = ~std::uint64_t{0};
+    episode_cursor = 0;
+    for (auto& [id, n] : sent_episodes) n = 0;
+    for (auto& [id, v] : sent_version) v = 0;
+    if (!foxglove) send(std::make_shared<const std::string>(server.hello_text), false, true);
   }
 
   void on_tick() {
@@ -405,6 +431,15 @@ struct Session : std::enable_shared_from_this<Session> {
             payload = foxglove::som_message(server.latest, now);
           }
           break;
+        case foxglove::Channel::links:
+          if (server.links && sent_version[id] != server.links_version) {
+            if (send(std::make_shared<const std::string>(
+                         foxglove::message_data(id, now, foxglove::links_message(*server.links, now))),
+                     true)) {
+              sent_version[id] = server.links_version;
+            }
+          }
+          continue;
       }
       if (!payload.empty() &&
           send(std::make_shared<const std::string>(foxglove::message_data(id, now, payload)), true)) {
@@ -525,18 +560,35 @@ void Server::Impl::refresh() {
     double sum = 0.0;
     int n = 0;
     for (std::size_t j = i + 1; j-- > 0 && n < 10;) {
-      if (episodes[j].trial != episodes[i].trial || episodes[j].phase != episodes[i].phase) break;
+      if (episodes[j].cell != episodes[i].cell || episodes[j].trial != episodes[i].trial ||
+          episodes[j].phase != episodes[i].phase) {
+        break;
+      }
       sum += episodes[j].moves;
       ++n;
     }
     running_mean.push_back(n > 0 ? sum / n : 0.0);
   }
   trails_version = feed->copy_recent_trails(trails_version, trails);
-  const std::optional<LinkCounters> links = feed->links();
+  std::optional<LinkCounters> now_links = feed->links();
+  const auto same = [](const LinkCounters& a, const LinkCounters& b) {
+    return a.frames == b.frames && a.rejected == b.rejected && a.reconnects == b.reconnects && a.ir == b.ir &&
+           a.ir_events == b.ir_events && a.sonar_m == b.sonar_m;
+  };
+  const bool links_new = now_links.has_value() && (!links || !same(*links, *now_links));
+  if (links_new) {
+    links = std::move(now_links);
+    ++links_version;
+  }
+  const std::uint64_t serial_before = events_serial;
+  events_serial = feed->copy_events(events_serial, events);
+  if (events.size() > LiveFeed::kKeptEvents) events.erase(events.begin(), events.end() - LiveFeed::kKeptEvents);
+  const bool events_new = events_serial != serial_before;
   const std::uint64_t version = (have_sample ? latest.version : 0) * 4 + (feed->paused() ? 1 : 0) +
                                 (feed->finished() ? 2 : 0);
-  if (version != state_version || episodes.size() != before) {
-    state_version = version + (static_cast<std::uint64_t>(episodes.size()) << 40U);
+  if (version != built_from || episodes.size() != before || links_new || events_new) {
+    built_from = version;
+    ++state_version;
     json s = {{"type", "state"},
               {"paused", feed->paused()},
               {"speed", feed->speed()},
@@ -547,6 +599,7 @@ void Server::Impl::refresh() {
       const LiveSample& l = latest;
       s["version"] = l.version;
       s["published_unix_ms"] = l.published_unix_ms;
+      s["cell"] = l.cell;
       s["trial"] = l.trial;
       s["phase"] = l.phase;
       s["episode"] = l.episode;
@@ -560,12 +613,53 @@ void Server::Impl::refresh() {
       s["greedy"] = l.greedy;
       s["value"] = l.value;
       s["platform"] = {l.platform_x_m, l.platform_y_m};
+      if (l.trace_length >= 0) {
+        s["learner"] = {{"trace_length", l.trace_length}, {"td_error", std::isfinite(l.td_error) ? json(l.td_error) : json()},
+                        {"forgetting", std::isfinite(l.forgetting) ? json(l.forgetting) : json()}};
+      }
+    }
+    if (!events.empty()) {
+      json list = json::array();
+      constexpr std::size_t kShown = 20;
+      for (std::size_t i = events.size() > kShown ? events.size() - kShown : 0; i < events.size(); ++i) {
+        const LearnerEvent& e = events[i];
+        list.push_back({{"serial", e.serial}, {"trial", e.trial}, {"phase", e.phase}, {"episode", e.episode},
+                        {"step", e.step}, {"kind", e.kind}, {"text", e.text}});
+      }
+      s["events"] = list;
+      s["events_total"] = events_serial;
     }
     if (links) {
-      s["links"] = {{"frames", links->frames}, {"rejected", links->rejected}, {"reconnects", links->reconnects},
-                    {"sonar_m", links->sonar_m}, {"ir", links->ir}};
+      json sonar = json::array();
+      for (const float r : links->sonar_m) sonar.push_back(std::isfinite(r) ? json(r) : json(nullptr));
+      s["links"] = {{"frames", links->frames},       {"pioneer_frames", links->pioneer_frames},
+                    {"ir_frames", links->ir_frames}, {"rejected", links->rejected},
+                    {"reconnects", links->reconnects}, {"sonar_m", sonar},
+                    {"ir", links->ir},               {"ir_events", links->ir_events}};
     }
     state = std::move(s);
+  }
+}
+
+void Server::Impl::restart(json new_hello) {
+  new_hello["type"] = "hello";
+  hello = std::move(new_hello);
+  hello_text = hello.dump();
+  latest = LiveSample{};
+  have_sample = false;
+  episodes.clear();
+  running_mean.clear();
+  trails.clear();
+  trails_version = 0;
+  links.reset();
+  events.clear();
+  events_serial = 0;
+  with_links = hello.value("links", false);
+  state = json();
+  built_from = ~std::uint64_t{0};
+  ++state_version;
+  for (const auto& w : sessions) {
+    if (auto session = w.lock(); session && session->open) session->restart();
   }
 }
 
@@ -591,6 +685,7 @@ Server::Server(const Endpoint& endpoint, json hello, LiveFeed* feed, const Limit
   s.limits = limits;
   s.feed = feed;
   hello["type"] = "hello";
+  s.with_links = hello.value("links", false);
   if (hello.contains("scene") && hello["scene"].contains("bins_per_camera")) {
     s.bins_per_camera = hello["scene"]["bins_per_camera"];
   }
@@ -629,14 +724,36 @@ std::string Server::url() const {
 }
 
 bool Server::wait_for_client(std::chrono::milliseconds timeout) {
+  // A page counts once it has drawn the run's first state ("ready"), so that its start-up (parsing, layout, the
+  // first paint) is not in the run; a client that never says so counts 2 s after it connected.
+  constexpr auto kReadyGrace = std::chrono::seconds(2);
+  const auto end = std::chrono::steady_clock::now() + timeout;
   std::unique_lock lock(impl_->stats_mutex);
-  return impl_->client_seen.wait_for(lock, timeout,
-                                     [&] { return impl_->counters.pages + impl_->counters.foxglove > 0; });
+  const auto ready = [&] {
+    const ServerStats& c = impl_->counters;
+    return c.ready_pages + c.foxglove > 0 ||
+           (c.pages > 0 && std::chrono::steady_clock::now() - impl_->first_page >= kReadyGrace);
+  };
+  while (!ready()) {
+    const auto now = std::chrono::steady_clock::now();
+    if (now >= end) return false;
+    impl_->client_seen.wait_for(lock, std::min<std::chrono::steady_clock::duration>(end - now, std::chrono::milliseconds(100)));
+  }
+  return true;
 }
 
 ServerStats Server::stats() const {
   const std::scoped_lock lock(impl_->stats_mutex);
   return impl_->counters;
+}
+
+void Server::restart(json hello) {
+  std::promise<void> done;
+  net::post(*impl_->io, [&] {
+    impl_->restart(std::move(hello));
+    done.set_value();
+  });
+  done.get_future().wait();
 }
 
 void Server::flush(std::chrono::milliseconds timeout) {

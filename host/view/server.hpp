@@ -37,6 +37,7 @@ struct ServerStats {
   std::int64_t refused = 0;      // over the connection bound
   std::int64_t pages = 0;        // page WebSockets opened
   std::int64_t foxglove = 0;     // Foxglove WebSockets opened
+  std::int64_t ready_pages = 0;  // pages that said they had drawn the first state
   std::int64_t dropped = 0;      // clients closed for garbage, a huge frame, a timeout or a broken connection
   std::int64_t frames_sent = 0;
   std::int64_t frames_skipped = 0;  // not sent because the client had not taken the previous ones yet
@@ -53,9 +54,13 @@ class Server {
 
   [[nodiscard]] std::uint16_t port() const;
   [[nodiscard]] std::string url() const;
-  // Waits until a page or Foxglove client has connected (or the time is up); true if one has.
+  // Waits until a page has drawn its first state or a Foxglove client has connected (or the time is up); true if
+  // one has.
   bool wait_for_client(std::chrono::milliseconds timeout);
   [[nodiscard]] ServerStats stats() const;
+  // A new stage of a many-stage run (reproduce), its feed restarted: every page gets `hello` and the new stage's
+  // state from the start. Returns once the server has taken it.
+  void restart(nlohmann::json hello);
   // Sends the last state to every client (at the end of a run, so the pages show the finished run).
   void flush(std::chrono::milliseconds timeout);
 

@@ -1,6 +1,11 @@
 // host/view without a browser: the --view address, the feed's sampling and controls, the node map, replays.
 #include <gtest/gtest.h>
 
+#include <boost/asio/connect.hpp>
+#include <boost/asio/ip/tcp.hpp>
+#include <boost/beast/core.hpp>
+#include <boost/beast/websocket.hpp>
+
 #include <atomic>
 #include <filesystem>
 #include <fstream>
@@ -8,6 +13,7 @@
 
 #include "learn/naive_q.hpp"
 #include "sim/world/scenario.hpp"
+#include "experiment/observer.hpp"
 #include "view/feed.hpp"
 #include "view/replay.hpp"
 #include "view/scene.hpp"
@@ -171,6 +177,85 @@ TEST(ViewFeed, ShowsOneTrialUntilItHasHadAllItsEpisodes) {
   next.join();
   ASSERT_TRUE(feed.copy_sample_if_newer(s.version, s));
   EXPECT_EQ(s.trial, 5);
+}
+
+TEST(ViewFeed, TellsTheSameTrialOfTwoCellsApart) {
+  // reproduce runs the trials of several cells at once: trial 0 of cell 0 and trial 0 of cell 1 are two trials.
+  LiveFeed feed(2, 0.0, 0.0, 4);
+  feed.add_viewer(1);
+  const learn::NaiveQLearner learner = small_learner();
+  Eigen::VectorXf x(3);
+  const auto episode = [&](int cell, double start_x) {
+    experiment::set_observed_unit({cell, 0});
+    StillRobot robot;
+    robot.start_episode({start_x, 0.0, 0.0});
+    feed.begin_episode({0, experiment::Phase::training, 0, 0, {}, NAN, NAN});
+    feed.decision(robot, learner, x, 0, 0, 0);
+    experiment::EpisodeRecord r;
+    r.moves = cell + 1;
+    feed.end_episode(r);
+    experiment::set_observed_unit({});
+  };
+  std::thread first([&] { episode(0, 1.0); });
+  first.join();
+  LiveSample s;
+  ASSERT_TRUE(feed.copy_sample_if_newer(0, s));
+  EXPECT_EQ(s.cell, 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(40));  // past the ~30-a-second sampling
+  std::thread second([&] { episode(1, 2.0); });  // the same trial number, another cell: not the one shown
+  second.join();
+  EXPECT_FALSE(feed.copy_sample_if_newer(s.version, s));
+  std::vector<EpisodeRow> rows;
+  feed.copy_episodes(0, rows);
+  ASSERT_EQ(rows.size(), 2U);
+  EXPECT_EQ(rows[0].cell, 0);
+  EXPECT_EQ(rows[1].cell, 1);
+  EXPECT_EQ(rows[1].trial, 0);
+}
+
+TEST(ViewFeed, RestartForgetsTheLastStage) {
+  LiveFeed feed(10, 0.0, 0.0, 4);
+  feed.add_viewer(1);
+  StillRobot robot;
+  const learn::NaiveQLearner learner = small_learner();
+  Eigen::VectorXf x(3);
+  feed.begin_episode({0, experiment::Phase::training, 0, 0, {}, NAN, NAN});
+  feed.decision(robot, learner, x, 0, 0, 0);
+  feed.end_episode(experiment::EpisodeRecord{});
+  LiveSample s;
+  ASSERT_TRUE(feed.copy_sample_if_newer(0, s));
+  feed.restart(5, 1.5, -2.0, 9);
+  EXPECT_EQ(feed.episodes_done(), 0U);
+  EXPECT_FALSE(feed.copy_sample_if_newer(0, s));  // nothing of the new stage yet
+  feed.begin_episode({0, experiment::Phase::training, 0, 0, {}, NAN, NAN});
+  feed.decision(robot, learner, x, 0, 0, 0);
+  LiveSample t;
+  ASSERT_TRUE(feed.copy_sample_if_newer(s.version, t));  // versions keep rising across stages
+  EXPECT_EQ(t.platform_x_m, 1.5);
+}
+
+// A page over a real socket (Beast's client): the hello, then after Server::restart the new stage's hello.
+TEST(ViewServer, RestartSendsEveryPageTheNewHello) {
+  namespace beast = boost::beast;
+  namespace net = boost::asio;
+  LiveFeed feed(10, 0.0, 0.0, 4);
+  Server server({"127.0.0.1", 0}, {{"mode", "live"}, {"command", "first"}}, &feed);
+  net::io_context io;
+  beast::websocket::stream<net::ip::tcp::socket> ws(io);
+  ws.next_layer().connect({net::ip::make_address("127.0.0.1"), server.port()});
+  ws.handshake("127.0.0.1", "/ws");
+  beast::flat_buffer buffer;
+  ws.read(buffer);
+  const auto first = nlohmann::json::parse(beast::buffers_to_string(buffer.data()));
+  EXPECT_EQ(first["type"], "hello");
+  EXPECT_EQ(first["command"], "first");
+  buffer.consume(buffer.size());
+  server.restart({{"mode", "live"}, {"command", "second stage"}, {"links", true}});
+  ws.read(buffer);
+  const auto second = nlohmann::json::parse(beast::buffers_to_string(buffer.data()));
+  EXPECT_EQ(second["type"], "hello");
+  EXPECT_EQ(second["command"], "second stage");
+  ws.close(beast::websocket::close_code::normal);
 }
 
 world::Scenario sim_scenario() {

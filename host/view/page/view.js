@@ -37,7 +37,20 @@ function send(message) {
 }
 
 function onHello(m) {
+  // A later hello is a new stage of the run (reproduce: the next experiment): start again from it.
+  if (view.hello) {
+    view.episodes = [];
+    byTrial.clear();
+    trails = [];
+    lastRobot = null;
+    view.state = null;
+    view.stages = (view.stages || 1) + 1;
+  }
   view.hello = m;
+  staticKey = null;
+  camerasDrawnFor = null;
+  eventsShown = -1;
+  lastSomDraw = -Infinity;  // the SOM table and the learner line of the new stage at the next frame
   view.mode = m.mode;
   document.body.className = m.mode;
   $("mode").textContent = m.mode === "replay" ? "replay" : "live";
@@ -56,11 +69,15 @@ function onHello(m) {
 }
 
 // Every episode, and per trial in the order of the curve (untrained, training, evaluation).
+// Rows are [trial, phase, episode, start, moves, found, goal segment, cell]; the cell tells apart the trials of
+// a many-cell run (reproduce).
 const byTrial = new Map();
+const trialKey = (cell, trial) => `${cell || 0}/${trial}`;
 function addEpisode(row) {
   view.episodes.push(row);
-  if (!byTrial.has(row[0])) byTrial.set(row[0], []);
-  const rows = byTrial.get(row[0]);
+  const key = trialKey(row[7], row[0]);
+  if (!byTrial.has(key)) byTrial.set(key, []);
+  const rows = byTrial.get(key);
   rows.push(row);
   const last = rows.length - 1;
   if (last > 0 && (rows[last - 1][1] > row[1] || (rows[last - 1][1] === row[1] && rows[last - 1][2] > row[2]))) {
@@ -82,7 +99,7 @@ function onState(m) {
     for (const row of m.episodes) addEpisode(row);
   }
   view.episodesDone = view.episodes.length;
-  if (m.recent_trails) trails = m.recent_trails;
+  if (m.recent_trails) { trails = m.recent_trails; trailsVersion += 1; }
   if (m.pose) {
     if (lastRobot && (Math.abs(lastRobot[0] - m.pose[0]) > 1e-6 || Math.abs(lastRobot[1] - m.pose[1]) > 1e-6)) view.robotMoves += 1;
     lastRobot = m.pose;
@@ -114,22 +131,37 @@ function status() {
   if (text !== lastStatus) $("status").innerHTML = lastStatus = text;  // no layout when nothing changed
 }
 
+// Drawing is what a page costs the machine the run is on (in software, on the same cores): one frame for any
+// number of messages, and at most one every MIN_DRAW_MS, so a fast run is drawn at 20 frames a second; a slow one
+// (one move a second) is drawn at once.
+const MIN_DRAW_MS = 50;
+let lastDraw = -Infinity;
 let pendingPublished = null;  // when the newest sample waiting to be drawn was published (wall clock, ms)
 function requestDraw(publishedMs) {
   if (publishedMs) pendingPublished = publishedMs;
   if (drawPending) return;
   drawPending = true;
-  requestAnimationFrame(() => {
+  const frame = () => requestAnimationFrame(() => {
     drawPending = false;
+    lastDraw = performance.now();
     draw();
+    view.draws = (view.draws || 0) + 1;
     if (pendingPublished) {
       view.latencies.push(Date.now() - pendingPublished);
       if (view.latencies.length > 1000) view.latencies.shift();
       pendingPublished = null;
     }
     status();
+    if (!readySent && view.hello) {
+      readySent = true;
+      send({ op: "ready" });  // --view-wait starts the run now, not while the page is still being laid out
+    }
   });
+  const wait = lastDraw + MIN_DRAW_MS - performance.now();
+  if (wait > 0) setTimeout(frame, wait);
+  else frame();
 }
+let readySent = false;
 
 // ---- arena ------------------------------------------------------------------------------------------------
 function arenaTransform(canvas, scene) {
@@ -160,16 +192,23 @@ function drawPath(ctx, t, points, colour, width) {
   ctx.stroke();
 }
 
-function drawArena() {
-  const canvas = $("arena");
-  const ctx = canvas.getContext("2d");
-  ctx.clearRect(0, 0, canvas.width, canvas.height);
+// What changes at most once an episode (the node map, walls, panels, starts, platform, the fading trails) is drawn
+// into a layer of its own and copied; each update then draws only the current trail and the robot.
+let staticLayer = null;
+let staticKey = null;
+let trailsVersion = 0;
+function drawStatic(canvas, t, scene, current) {
   const hello = view.hello;
-  if (!hello) return;
-  const scene = hello.scene;
-  const t = arenaTransform(canvas, scene);
-  const s = view.state;
-  const current = view.mode === "live" ? s && s.node : selectedNode();
+  const platform = platformNow();
+  const key = `${$("show-map").checked}/${current}/${$("show-platform").checked}/${platform}/${trailsVersion}/${view.selected}`;
+  if (staticLayer && key === staticKey) return;
+  staticKey = key;
+  if (!staticLayer) staticLayer = document.createElement("canvas");
+  staticLayer.width = canvas.width;
+  staticLayer.height = canvas.height;
+  const ctx = staticLayer.getContext("2d");
+  ctx.clearRect(0, 0, canvas.width, canvas.height);
+  view.staticDraws = (view.staticDraws || 0) + 1;
   // The winning-node map, when asked for.
   if ($("show-map").checked && hello.map) {
     const m = hello.map;
@@ -212,7 +251,6 @@ function drawArena() {
     ctx.fillText(`S${i}`, t.px(st[0]) + 7, t.py(st[1]) - 5);
   });
   // Platform.
-  const platform = platformNow();
   if ($("show-platform").checked && platform) {
     ctx.fillStyle = "rgba(120,120,135,0.35)";
     ctx.strokeStyle = "#555";
@@ -224,10 +262,27 @@ function drawArena() {
     ctx.stroke();
     ctx.setLineDash([]);
   }
-  // Trails: fading ones of the last episodes, then the current one.
+  // Fading trails of the last episodes.
   if (view.mode === "live") {
     trails.forEach((tr, i) => drawPath(ctx, t, tr, `rgba(42,106,208,${0.15 + (0.45 * (i + 1)) / trails.length})`, 1.5));
+  }
+}
+
+function drawArena() {
+  const canvas = $("arena");
+  const ctx = canvas.getContext("2d");
+  const hello = view.hello;
+  if (!hello) return;
+  const scene = hello.scene;
+  const t = arenaTransform(canvas, scene);
+  const s = view.state;
+  const current = view.mode === "live" ? s && s.node : selectedNode();
+  drawStatic(canvas, t, scene, current);
+  ctx.clearRect(0, 0, canvas.width, canvas.height);
+  ctx.drawImage(staticLayer, 0, 0);
+  if (view.mode === "live") {
     if (s && s.trail) drawPath(ctx, t, s.trail, "#d24a1a", 2.5);
+    if (s && s.pose && s.links) drawLinks(ctx, t, s.pose, s.links, scene);
     if (s && s.pose) drawRobot(ctx, t, s.pose, scene.robot_radius_m);
   } else {
     const path = selectedPath();
@@ -236,6 +291,40 @@ function drawArena() {
       const last = path.points[path.points.length - 1];
       drawRobot(ctx, t, last, scene.robot_radius_m);
     }
+  }
+}
+
+// Over serial links: each sonar disc's latest range as a ray from its place on the ring (no echo: no ray), and a
+// ring around the robot when the IR detector says it is on the platform.
+const SONAR_MAX_M = 5.0;
+function drawLinks(ctx, t, pose, links, scene) {
+  const [x, y, h] = pose;
+  const c = Math.cos(h);
+  const sn = Math.sin(h);
+  let rays = 0;
+  if (scene.sonars && links.sonar_m) {
+    ctx.strokeStyle = "rgba(40,150,80,0.55)";
+    ctx.lineWidth = 1;
+    ctx.beginPath();
+    links.sonar_m.forEach((r, i) => {
+      const m = scene.sonars[i];
+      if (!m || r === null || !(r > 0) || r >= SONAR_MAX_M) return;
+      const sx = x + c * m[0] - sn * m[1];
+      const sy = y + sn * m[0] + c * m[1];
+      const a = h + m[2];
+      ctx.moveTo(t.px(sx), t.py(sy));
+      ctx.lineTo(t.px(sx + r * Math.cos(a)), t.py(sy + r * Math.sin(a)));
+      rays += 1;
+    });
+    ctx.stroke();
+  }
+  view.sonarRays = rays;
+  if (links.ir === 1) {
+    ctx.strokeStyle = "#1a9a3a";
+    ctx.lineWidth = 4;
+    ctx.beginPath();
+    ctx.arc(t.px(x), t.py(y), Math.max(6, scene.robot_radius_m * t.scale) + 5, 0, 2 * Math.PI);
+    ctx.stroke();
   }
 }
 
@@ -268,8 +357,12 @@ function platformNow() {
 }
 
 // ---- cameras ----------------------------------------------------------------------------------------------
+let camerasDrawnFor = null;
 function drawCameras() {
   const canvas = $("cameras");
+  const key = view.state ? view.state.version : null;
+  if (key !== null && key === camerasDrawnFor) return;  // the same perception as last time
+  camerasDrawnFor = key;
   const ctx = canvas.getContext("2d");
   ctx.clearRect(0, 0, canvas.width, canvas.height);
   const hello = view.hello;
@@ -347,20 +440,45 @@ function drawSom() {
   }
 }
 
+// The critic's trace and TD error, the forgetting factor, and the learner's events as they happened (newest last).
+let eventsShown = -1;
+function drawLearner() {
+  const s = view.state;
+  const l = s && s.learner;
+  const text = l
+    ? `eligibility trace: ${l.trace_length} inputs; TD error ${l.td_error === null ? "-" : l.td_error.toFixed(3)}` +
+      (l.forgetting === null ? "" : `; forgetting f_p ${l.forgetting.toFixed(4)}`)
+    : "";
+  if ($("learner").textContent !== text) $("learner").textContent = text;
+  const total = (s && s.events_total) || 0;
+  if (total === eventsShown) return;
+  eventsShown = total;
+  const list = $("events");
+  list.replaceChildren(...((s && s.events) || []).map((e) => {
+    const li = document.createElement("li");
+    li.className = e.kind;
+    li.textContent = `#${e.serial} trial ${e.trial} ${PHASES[e.phase]} episode ${e.episode} step ${e.step}: ${e.text}`;
+    return li;
+  }));
+  list.scrollTop = list.scrollHeight;
+  view.eventsShown = list.children.length;
+}
+
 // ---- learning curve ---------------------------------------------------------------------------------------
 function curveEpisodes() {
   // The trial shown: live, the trial the robot is in; replay, the trial of the selected episode.
   let trial = 0;
-  if (view.mode === "live" && view.state && view.state.trial >= 0) trial = view.state.trial;
-  if (view.mode === "replay" && view.episodes[view.selected]) trial = view.episodes[view.selected][0];
-  return { trial, rows: byTrial.get(trial) || [] };
+  let cell = 0;
+  if (view.mode === "live" && view.state && view.state.trial >= 0) { trial = view.state.trial; cell = view.state.cell || 0; }
+  if (view.mode === "replay" && view.episodes[view.selected]) [trial, cell] = [view.episodes[view.selected][0], view.episodes[view.selected][7] || 0];
+  return { trial, cell, rows: byTrial.get(trialKey(cell, trial)) || [] };
 }
 
 function drawCurve() {
   const canvas = $("curve");
   const ctx = canvas.getContext("2d");
   ctx.clearRect(0, 0, canvas.width, canvas.height);
-  const { trial, rows } = curveEpisodes();
+  const { trial, cell, rows } = curveEpisodes();
   view.curvePoints = rows.length;
   const maxMoves = (view.hello && view.hello.scene.max_moves) || 50;
   const total = Math.max(rows.length, (view.hello && view.hello.run && view.hello.run.episodes_per_trial) || rows.length, 10);
@@ -375,7 +493,7 @@ function drawCurve() {
   ctx.fillStyle = "#444";
   ctx.font = "11px sans-serif";
   for (const m of [0, maxMoves / 2, maxMoves]) ctx.fillText(String(m), 4, py(m) + 4);
-  ctx.fillText(`trial ${trial}: ${rows.length} episodes`, left + 4, top - 4);
+  ctx.fillText(`${cell ? `cell ${cell}, ` : ""}trial ${trial}: ${rows.length} episodes`, left + 4, top - 4);
   // Phase boundaries and goal moves.
   for (let i = 1; i < rows.length; ++i) {
     const phaseChange = rows[i][1] !== rows[i - 1][1];
@@ -447,7 +565,7 @@ function selectEpisode(i) {
 
 // The arena and the cameras at every update; the SOM table at most twice a second and the curve when an
 // episode ends (or the selection moves): a page costs the machine the run is on as little as it can.
-let lastSomDraw = 0;
+let lastSomDraw = -Infinity;
 let curveDrawnFor = null;
 function draw() {
   drawArena();
@@ -456,19 +574,23 @@ function draw() {
   const paused = view.state && view.state.paused;
   if (now - lastSomDraw >= 500 || paused || view.mode === "replay") {
     drawSom();
+    drawLearner();
     lastSomDraw = now;
   }
-  const curveKey = `${view.episodes.length}/${view.selected}/${view.state ? view.state.trial : ""}`;
+  const curveKey = `${view.stages || 1}/${view.episodes.length}/${view.selected}/${view.state ? `${view.state.cell}/${view.state.trial}` : ""}`;
   if (curveKey !== curveDrawnFor) {
     drawCurve();
     curveDrawnFor = curveKey;
   }
   const links = view.state && view.state.links;
-  $("links").textContent = links
-    ? `links: ${links.frames} frames, ${links.rejected} rejected, ${links.reconnects} reconnects` +
-      (links.ir >= 0 ? `; IR ${links.ir ? "platform" : "off"}` : "") +
-      (links.sonar_m && links.sonar_m.length ? `; sonar ${links.sonar_m.map((v) => v.toFixed(2)).join(" ")} m` : "")
+  const linksText = links
+    ? `links: ${links.frames} frames (pioneer ${links.pioneer_frames}, IR ${links.ir_frames}), ${links.rejected} bytes rejected, ` +
+      `${links.reconnects} reconnects; IR detector: ${links.ir === 1 ? "PLATFORM" : links.ir === 0 ? "nothing" : "?"} ` +
+      `(${links.ir_events} detections)` +
+      (links.sonar_m && links.sonar_m.length
+        ? `; sonar ${links.sonar_m.slice(0, 8).map((v) => (v === null ? "-" : v.toFixed(2))).join(" ")} m (front ring)` : "")
     : "";
+  if ($("links").textContent !== linksText) $("links").textContent = linksText;
 }
 
 // ---- controls ---------------------------------------------------------------------------------------------

@@ -170,6 +170,8 @@ struct Session : std::enable_shared_from_this<Session> {
   std::map<std::uint32_t, std::uint64_t> sent_version;
   std::map<std::uint32_t, std::size_t> sent_episodes;
   std::chrono::steady_clock::time_point last_scene{};
+  std::chrono::steady_clock::time_point last_page_send{};
+  static constexpr std::chrono::milliseconds kFullSpeedPeriod{95};
 
   void start(http::request<http::string_body> request) {
     foxglove = false;
@@ -359,6 +361,13 @@ struct Session : std::enable_shared_from_this<Session> {
     const bool episodes_new = server.episodes.size() > episode_cursor;
     const bool trails_new = server.trails_version != seen_trails;
     if (!state_new && !episodes_new && !trails_new) return;
+    // A run going as fast as it can is drawn at 10 frames a second (the page): 10 updates a second, not 30, so
+    // the browser (on the run's cores, often) parses a third as much. Paced, paused or over: every tick.
+    const auto now = std::chrono::steady_clock::now();
+    if (server.feed != nullptr && server.feed->speed() <= 0.0 && !server.feed->paused() && !server.feed->finished() &&
+        now - last_page_send < kFullSpeedPeriod) {
+      return;
+    }
     if (!queue.empty()) {  // the page has not taken the last update: this one is skipped, the next has it all
       server.count(&ServerStats::frames_skipped);
       return;
@@ -377,6 +386,7 @@ struct Session : std::enable_shared_from_this<Session> {
     }
     m["sent_unix_ms"] = static_cast<std::int64_t>(unix_ns() / 1000000U);
     if (send(std::make_shared<const std::string>(m.dump()), false)) {
+      last_page_send = now;
       seen_state = server.state_version;
       seen_trails = server.trails_version;
       episode_cursor = end;

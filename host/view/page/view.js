@@ -85,6 +85,8 @@ function addEpisode(row) {
   }
 }
 
+let shownPaused = null;
+let shownSpeed = null;
 function onState(m) {
   view.state = m;
   // Only a new sample counts for the latency (the same one comes again with new episodes or a pause).
@@ -105,14 +107,33 @@ function onState(m) {
     lastRobot = m.pose;
     view.robot = { x: m.pose[0], y: m.pose[1], heading: m.pose[2] };
   }
-  $("pause").textContent = m.paused ? "Resume" : "Pause";
-  $("step").disabled = !m.paused;
-  if (document.activeElement !== $("speed")) $("speed").value = m.speed || 0;
+  // The controls only when they change: a DOM write per message would have the page restyled and repainted at
+  // the rate of the messages, drawn or not.
+  if (m.paused !== shownPaused) {
+    shownPaused = m.paused;
+    $("pause").textContent = m.paused ? "Resume" : "Pause";
+    $("step").disabled = !m.paused;
+  }
+  const speed = m.speed || 0;
+  if (speed !== shownSpeed && document.activeElement !== $("speed")) {
+    shownSpeed = speed;
+    $("speed").value = speed;
+  }
   requestDraw(fresh ? m.published_unix_ms : null);
 }
 
 let lastStatus = "";
+let lastStatusAt = -Infinity;
+let lastStatusFlags = "";
 function status() {
+  // The line at most 4 times a second (its text changes at every step, and each change is a layout), at once
+  // when the connection, a pause or the end changes.
+  const s0 = view.state;
+  const flags = `${view.connected}/${s0 && s0.paused}/${s0 && s0.finished}/${view.mode}/${view.episodesDone === 0}`;
+  const now = performance.now();
+  if (flags === lastStatusFlags && now - lastStatusAt < 250) return;
+  lastStatusFlags = flags;
+  lastStatusAt = now;
   const s = view.state;
   let text = view.connected ? "connected" : "not connected";
   if (view.mode === "live" && s) {
@@ -132,9 +153,11 @@ function status() {
 }
 
 // Drawing is what a page costs the machine the run is on (in software, on the same cores): one frame for any
-// number of messages, and at most one every MIN_DRAW_MS, so a fast run is drawn at 20 frames a second; a slow one
-// (one move a second) is drawn at once.
-const MIN_DRAW_MS = 50;
+// number of messages, and at most 20 a second while the run is paced (--view-speed, the speed box), 10 while it
+// goes as fast as it can (nobody follows a robot at thousands of moves a second); a slow run (one move a second)
+// is drawn as each message arrives. ?fps=N in the address sets the cap.
+const FPS_PARAM = Number(new URLSearchParams(location.search).get("fps")) || 0;
+const minDrawMs = () => 1000 / (FPS_PARAM > 0 ? Math.min(60, Math.max(0.5, FPS_PARAM)) : view.state && view.state.speed > 0 ? 20 : 10);
 let lastDraw = -Infinity;
 let pendingPublished = null;  // when the newest sample waiting to be drawn was published (wall clock, ms)
 function requestDraw(publishedMs) {
@@ -157,7 +180,7 @@ function requestDraw(publishedMs) {
       send({ op: "ready" });  // --view-wait starts the run now, not while the page is still being laid out
     }
   });
-  const wait = lastDraw + MIN_DRAW_MS - performance.now();
+  const wait = lastDraw + minDrawMs() - performance.now();
   if (wait > 0) setTimeout(frame, wait);
   else frame();
 }
@@ -567,6 +590,7 @@ function selectEpisode(i) {
 // episode ends (or the selection moves): a page costs the machine the run is on as little as it can.
 let lastSomDraw = -Infinity;
 let curveDrawnFor = null;
+let lastCurveDraw = -Infinity;
 function draw() {
   drawArena();
   drawCameras();
@@ -577,10 +601,15 @@ function draw() {
     drawLearner();
     lastSomDraw = now;
   }
-  const curveKey = `${view.stages || 1}/${view.episodes.length}/${view.selected}/${view.state ? `${view.state.cell}/${view.state.trial}` : ""}`;
-  if (curveKey !== curveDrawnFor) {
+  // The curve when an episode ended, at most twice a second while a live run goes on (at full speed episodes
+  // end at every frame); at once when the trial shown changes, on a pause, at the end and in a replay.
+  const trialKey = `${view.stages || 1}/${view.selected}/${view.state ? `${view.state.cell}/${view.state.trial}/${view.state.paused}/${view.state.finished}` : ""}`;
+  const curveKey = `${trialKey}/${view.episodes.length}`;
+  const live = view.mode === "live" && !paused && !(view.state && view.state.finished);
+  if (curveKey !== curveDrawnFor && (!live || !curveDrawnFor || !curveDrawnFor.startsWith(`${trialKey}/`) || now - lastCurveDraw >= 500)) {
     drawCurve();
     curveDrawnFor = curveKey;
+    lastCurveDraw = now;
   }
   const links = view.state && view.state.links;
   const linksText = links

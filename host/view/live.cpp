@@ -28,7 +28,8 @@ void add_view_options(CLI::App& cmd, ViewOptions& o) {
   cmd.add_option("--view-speed", o.speed, "Moves per second of the trial shown (0: as fast as it runs)")
       ->check(cli::range(0.0, 10000.0))
       ->capture_default_str();
-  cmd.add_flag("--view-wait", o.wait, "Start the run once a page or Foxglove client is connected");
+  cmd.add_flag("--view-wait", o.wait,
+               "Start the run once a page has drawn its first state (or a Foxglove client is connected)");
   cmd.add_flag("--view-hold", o.hold, "After the run, keep serving the view until Ctrl-C");
 }
 
@@ -63,7 +64,7 @@ LiveView::LiveView(const ViewOptions& options, const world::Scenario& scenario, 
   std::fprintf(stderr, "wmaze: live view at %s (Foxglove: ws://%s)\n", server_->url().c_str(),
                server_->url().substr(7).c_str());
   if (options.wait) {
-    std::fprintf(stderr, "wmaze: waiting for a page or Foxglove client to connect...\n");
+    std::fprintf(stderr, "wmaze: waiting for a page (or a Foxglove client) to connect and be ready...\n");
     while (!server_->wait_for_client(std::chrono::seconds(1))) {
     }
     std::fprintf(stderr, "wmaze: a client is connected; the run starts\n");

@@ -182,13 +182,14 @@ int reproduce_lab(const std::string& id, int trials, const RunOptions& base, con
   ProgressBar bar("  " + id + " (rendered cameras)");
   std::vector<Variant> variants;
   const auto r0 = std::chrono::steady_clock::now();
-  const auto show = [&](const std::string& what, bool links) {
+  const auto show = [&](const std::string& what, bool links, bool images = false) {
     if (live == nullptr) return;
     view::RunInfo info = live_run_info(o, s, "reproduce " + id + " (" + what + ")", links);
+    info.images = images;
     if (single) info.extra["starts"] = "the first only";
     live->stage(s, &p.som.som, info);
   };
-  show("rendered cameras", false);
+  show("rendered cameras", false, true);
   variants.push_back({"rendered cameras + pipeline",
                       run_rendered(o, p, single, vcfg, [&](const experiment::Progress& pr) { bar.update(pr.episodes_done, total); })});
   bar.finish();

@@ -11,10 +11,11 @@
 #include "sim/world/world.hpp"
 #include "vision/panel_pipeline.hpp"
 #include "vision/vision_config.hpp"
+#include "view/camera_frames.hpp"
 
 namespace wmaze::app {
 
-class RenderedCameraRobot final : public experiment::Robot {
+class RenderedCameraRobot final : public experiment::Robot, public view::CameraFrames {
  public:
   // seed drives the lighting and sensor noise of every frame (the world itself adds no blob noise).
   RenderedCameraRobot(const world::Scenario& scenario, const vision::VisionConfig& config, std::uint64_t seed);
@@ -31,6 +32,8 @@ class RenderedCameraRobot final : public experiment::Robot {
     return {p.x_m, p.y_m, p.heading_rad};
   }
   [[nodiscard]] std::int64_t frames() const { return frames_; }
+  // The last images, each with its panels (vision::draw_overlay).
+  [[nodiscard]] std::vector<cv::Mat> annotated_frames() const override;
 
  private:
   world::World world_;
@@ -39,7 +42,7 @@ class RenderedCameraRobot final : public experiment::Robot {
   std::vector<vision::PanelPipeline> pipelines_;
   std::vector<std::vector<vision::PanelDetection>> found_;
   world::Rng rng_;
-  cv::Mat frame_;
+  std::vector<cv::Mat> frame_;  // the last image of each camera
   int size_ = 0;
   std::int64_t frames_ = 0;
 };

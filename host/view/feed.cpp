@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <thread>
 
+#include "camera_frames.hpp"
 #include "learn/fmd_learner.hpp"
 #include "learn/naive_q.hpp"
 #include "learn/nonstationary.hpp"
@@ -19,6 +20,7 @@ thread_local bool this_thread_followed = false;
 
 constexpr auto kPublishPeriod = std::chrono::milliseconds(33);  // ~30 samples a second at most
 constexpr std::size_t kRecentTrails = 5;
+constexpr auto kFramePeriod = std::chrono::milliseconds(500);
 
 std::int64_t unix_ms() {
   return std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::system_clock::now().time_since_epoch())
@@ -147,6 +149,19 @@ void LiveFeed::decision(experiment::Robot& robot, const learn::Learner& learner,
   ++step_;
   if (!watched) return;  // nobody looks: a page that connects later sees the next decisions and every episode
   note_learner(learner);
+  // Camera images are large: twice a second, drawn here (the robot's pipeline is this thread's), copied by the
+  // server, which encodes them.
+  if (now - last_frames_ >= kFramePeriod) {
+    if (const auto* cameras = dynamic_cast<const CameraFrames*>(&robot)) {
+      last_frames_ = now;
+      std::vector<cv::Mat> frames = cameras->annotated_frames();
+      std::unique_lock lock(sample_mutex_, std::try_to_lock);
+      if (lock.owns_lock()) {
+        frames_ = std::move(frames);
+        ++frames_version_;
+      }
+    }
+  }
   const experiment::Pose p = robot.pose();
   trail_.push_back({static_cast<float>(p.x_m), static_cast<float>(p.y_m)});
   // ~30 samples a second; every decision when the run is slowed down or single-stepped.
@@ -224,6 +239,14 @@ void LiveFeed::note_learner(const learn::Learner& learner) {
     add_event("alarm", text);
     last_alarms_ = ns->alarms();
   }
+}
+
+bool LiveFeed::copy_frames_if_newer(std::uint64_t seen, std::vector<cv::Mat>& out, std::uint64_t& version) const {
+  const std::scoped_lock lock(sample_mutex_);
+  if (frames_version_ == seen) return false;
+  out = frames_;  // the images are shared, not copied: the feed never writes into them again
+  version = frames_version_;
+  return true;
 }
 
 std::uint64_t LiveFeed::copy_events(std::uint64_t after, std::vector<LearnerEvent>& out) const {
@@ -335,8 +358,11 @@ void LiveFeed::restart(int episodes_per_trial, double platform_x_m, double platf
     recent_trails_.clear();
     ++trails_version_;
     events_.clear();
+    frames_.clear();
+    ++frames_version_;
   }
   watched_learner_ = nullptr;
+  last_frames_ = {};
   const std::scoped_lock lock(episodes_mutex_);
   episodes_.clear();
 }

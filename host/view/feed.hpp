@@ -16,6 +16,8 @@
 #include <string>
 #include <vector>
 
+#include <opencv2/core.hpp>
+
 #include "experiment/observer.hpp"
 
 namespace wmaze::view {
@@ -110,6 +112,9 @@ class LiveFeed final : public experiment::EpisodeObserver {
   // newest serial.
   std::uint64_t copy_events(std::uint64_t after, std::vector<LearnerEvent>& out) const;
   static constexpr std::size_t kKeptEvents = 50;
+  // The last camera images of the trial shown with their panels (robots that are view::CameraFrames), at most
+  // twice a second; false when none newer than `seen`.
+  bool copy_frames_if_newer(std::uint64_t seen, std::vector<cv::Mat>& out, std::uint64_t& version) const;
   void set_links(const LinkCounters& links);
   [[nodiscard]] std::optional<LinkCounters> links() const;
 
@@ -155,6 +160,7 @@ class LiveFeed final : public experiment::EpisodeObserver {
   int last_resets_ = 0;
   int last_alarms_ = 0;
   void note_learner(const learn::Learner& learner);
+  std::chrono::steady_clock::time_point last_frames_{};
   void add_event(const std::string& kind, const std::string& text);
   std::chrono::steady_clock::time_point next_move_{};
   double platform_x_m_;
@@ -167,6 +173,8 @@ class LiveFeed final : public experiment::EpisodeObserver {
   std::uint64_t trails_version_ = 0;
   std::optional<LinkCounters> links_;
   std::vector<LearnerEvent> events_;  // under sample_mutex_
+  std::vector<cv::Mat> frames_;       // under sample_mutex_
+  std::uint64_t frames_version_ = 0;
   std::uint64_t event_serial_ = 0;
 
   mutable std::mutex episodes_mutex_;

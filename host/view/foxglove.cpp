@@ -106,6 +106,11 @@ const std::vector<ChannelInfo>& channels() {
                {"sonar_m", array_of({{"type", {"number", "null"}}})},
                {"ir_platform", {{"type", "boolean"}}},
                {"ir_events", integer()}})},
+      {Channel::camera, "/wmaze/camera", "foxglove.CompressedImage",
+       object({{"timestamp", time_schema()},
+               {"frame_id", text()},
+               {"data", {{"type", "string"}, {"contentEncoding", "base64"}}},
+               {"format", text()}})},
   };
   return list;
 }
@@ -152,10 +157,11 @@ json server_info(const std::string& name) {
           {"metadata", {{"program", "wmaze"}}}};
 }
 
-json advertise(bool with_links) {
+json advertise(bool with_links, bool with_images) {
   json list = json::array();
   for (const ChannelInfo& c : channels()) {
     if (c.id == Channel::links && !with_links) continue;
+    if (c.id == Channel::camera && !with_images) continue;
     list.push_back({{"id", static_cast<std::uint32_t>(c.id)},
                     {"topic", c.topic},
                     {"encoding", "json"},
@@ -166,8 +172,9 @@ json advertise(bool with_links) {
   return {{"op", "advertise"}, {"channels", list}};
 }
 
-bool known_channel(std::uint32_t id, bool with_links) {
+bool known_channel(std::uint32_t id, bool with_links, bool with_images) {
   if (id == static_cast<std::uint32_t>(Channel::links) && !with_links) return false;
+  if (id == static_cast<std::uint32_t>(Channel::camera) && !with_images) return false;
   for (const ChannelInfo& c : channels()) {
     if (static_cast<std::uint32_t>(c.id) == id) return true;
   }
@@ -276,6 +283,28 @@ std::string links_message(const LinkCounters& l, std::uint64_t ns) {
               {"ir_frames", l.ir_frames},        {"rejected_bytes", l.rejected}, {"reconnects", l.reconnects},
               {"sonar_m", sonar},                {"ir_platform", l.ir == 1},   {"ir_events", l.ir_events}}
       .dump();
+}
+
+std::string camera_message(int camera, const std::string& jpeg_base64, std::uint64_t ns) {
+  return json{{"timestamp", stamp(ns)}, {"frame_id", "camera" + std::to_string(camera)}, {"data", jpeg_base64}, {"format", "jpeg"}}
+      .dump();
+}
+
+std::string base64(std::string_view bytes) {
+  static constexpr char kDigits[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  out.reserve((bytes.size() + 2) / 3 * 4);
+  for (std::size_t i = 0; i < bytes.size(); i += 3) {
+    const std::size_t n = std::min<std::size_t>(3, bytes.size() - i);
+    std::uint32_t v = 0;
+    for (std::size_t k = 0; k < 3; ++k) {
+      v = (v << 8U) | (k < n ? static_cast<std::uint8_t>(bytes[i + k]) : 0U);
+    }
+    for (std::size_t k = 0; k < 4; ++k) {
+      out.push_back(k <= n ? kDigits[(v >> (18U - 6U * k)) & 0x3FU] : '=');
+    }
+  }
+  return out;
 }
 
 std::string message_data(std::uint32_t subscription, std::uint64_t ns, std::string_view payload) {

@@ -40,6 +40,7 @@ nlohmann::json live_hello(const world::Scenario& scenario, const learn::Som* som
                           {"run", {{"trials", run.trials}, {"episodes_per_trial", run.episodes_per_trial}}}};
   for (const auto& [key, value] : run.extra.items()) hello["run"][key] = value;
   if (run.links) hello["links"] = true;
+  if (run.images) hello["images"] = true;
   if (som != nullptr) {
     hello["som"] = {{"width", som->width()}, {"height", som->height()}, {"nodes", som->nodes()}};
     hello["map"] = to_json(node_map(scenario, *som));

@@ -30,6 +30,7 @@ struct RunInfo {
   int trials = 1;
   int episodes_per_trial = 0;
   bool links = false;  // over serial links (sim-run, run, reproduce --sil): link counters, sonar and IR to show
+  bool images = false;  // rendered cameras (reproduce lab-*): camera images to show
   nlohmann::json extra = nlohmann::json::object();
 };
 

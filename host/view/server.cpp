@@ -17,6 +17,8 @@
 #include <stdexcept>
 #include <thread>
 
+#include <opencv2/imgcodecs.hpp>
+
 #include "assets.hpp"
 #include "cli/numbers.hpp"
 #include "foxglove.hpp"
@@ -106,6 +108,10 @@ struct Server::Impl {
   bool with_links = false;  // a run over serial links: the page and Foxglove get the link counters
   std::optional<LinkCounters> links;
   std::uint64_t links_version = 0;  // counts the changes of `links`
+  bool with_images = false;  // a rendered run: camera images for the page and Foxglove
+  std::vector<cv::Mat> frames;
+  std::uint64_t frames_version = 0;
+  std::vector<std::string> frames_jpeg;  // base64, encoded here (the io thread), not by the run
   std::vector<LearnerEvent> events;  // the last LiveFeed::kKeptEvents
   std::uint64_t events_serial = 0;
 
@@ -164,6 +170,7 @@ struct Session : std::enable_shared_from_this<Session> {
   // Page cursors.
   std::uint64_t seen_state = 0;
   std::uint64_t seen_trails = ~std::uint64_t{0};
+  std::uint64_t seen_frames = 0;
   std::size_t episode_cursor = 0;
   // Foxglove subscriptions: subscription id -> channel id; what each has been sent.
   std::map<std::uint32_t, std::uint32_t> subscriptions;
@@ -206,7 +213,7 @@ struct Session : std::enable_shared_from_this<Session> {
     if (foxglove) {
       server.count(&ServerStats::foxglove);
       send(std::make_shared<const std::string>(foxglove::server_info("wmaze view").dump()), false, true);
-      send(std::make_shared<const std::string>(foxglove::advertise(server.with_links).dump()), false, true);
+      send(std::make_shared<const std::string>(foxglove::advertise(server.with_links, server.with_images).dump()), false, true);
     } else {
       server.count(&ServerStats::pages);
       send(std::make_shared<const std::string>(server.hello_text), false, true);
@@ -287,7 +294,7 @@ struct Session : std::enable_shared_from_this<Session> {
           continue;
         }
         const auto channel = s["channelId"].get<std::uint32_t>();
-        if (!foxglove::known_channel(channel, server.with_links)) continue;
+        if (!foxglove::known_channel(channel, server.with_links, server.with_images)) continue;
         const auto id = s["id"].get<std::uint32_t>();
         subscriptions[id] = channel;
         sent_version[id] = 0;
@@ -340,6 +347,7 @@ struct Session : std::enable_shared_from_this<Session> {
   void restart() {
     seen_state = 0;
     seen_trails = ~std::uint64_t{0};
+    seen_frames = 0;
     episode_cursor = 0;
     for (auto& [id, n] : sent_episodes) n = 0;
     for (auto& [id, v] : sent_version) v = 0;
@@ -360,7 +368,8 @@ struct Session : std::enable_shared_from_this<Session> {
     const bool state_new = server.state_version != seen_state;
     const bool episodes_new = server.episodes.size() > episode_cursor;
     const bool trails_new = server.trails_version != seen_trails;
-    if (!state_new && !episodes_new && !trails_new) return;
+    const bool frames_new = server.frames_version != seen_frames && !server.frames_jpeg.empty();
+    if (!state_new && !episodes_new && !trails_new && !frames_new) return;
     // A run going as fast as it can is drawn at 10 frames a second (the page): 10 updates a second, not 30, so
     // the browser (on the run's cores, often) parses a third as much. Paced, paused or over: every tick.
     const auto now = std::chrono::steady_clock::now();
@@ -384,9 +393,11 @@ struct Session : std::enable_shared_from_this<Session> {
       for (const auto& trail : server.trails) t.push_back(trail_json(trail));
       m["recent_trails"] = t;
     }
+    if (frames_new) m["frames_jpeg"] = server.frames_jpeg;
     m["sent_unix_ms"] = static_cast<std::int64_t>(unix_ns() / 1000000U);
     if (send(std::make_shared<const std::string>(m.dump()), false)) {
       last_page_send = now;
+      if (frames_new) seen_frames = server.frames_version;
       seen_state = server.state_version;
       seen_trails = server.trails_version;
       episode_cursor = end;
@@ -441,6 +452,16 @@ struct Session : std::enable_shared_from_this<Session> {
             payload = foxglove::som_message(server.latest, now);
           }
           break;
+        case foxglove::Channel::camera:
+          if (sent_version[id] != server.frames_version && !server.frames_jpeg.empty()) {
+            for (std::size_t c = 0; c < server.frames_jpeg.size(); ++c) {
+              send(std::make_shared<const std::string>(foxglove::message_data(
+                       id, now, foxglove::camera_message(static_cast<int>(c), server.frames_jpeg[c], now))),
+                   true);
+            }
+            sent_version[id] = server.frames_version;
+          }
+          continue;
         case foxglove::Channel::links:
           if (server.links && sent_version[id] != server.links_version) {
             if (send(std::make_shared<const std::string>(
@@ -590,6 +611,16 @@ void Server::Impl::refresh() {
     links = std::move(now_links);
     ++links_version;
   }
+  if (feed->copy_frames_if_newer(frames_version, frames, frames_version)) {
+    frames_jpeg.clear();
+    std::vector<unsigned char> jpeg;
+    for (const cv::Mat& f : frames) {
+      jpeg.clear();
+      if (!f.empty() && cv::imencode(".jpg", f, jpeg, {cv::IMWRITE_JPEG_QUALITY, 70})) {
+        frames_jpeg.push_back(foxglove::base64(std::string_view(reinterpret_cast<const char*>(jpeg.data()), jpeg.size())));
+      }
+    }
+  }
   const std::uint64_t serial_before = events_serial;
   events_serial = feed->copy_events(events_serial, events);
   if (events.size() > LiveFeed::kKeptEvents) events.erase(events.begin(), events.end() - LiveFeed::kKeptEvents);
@@ -665,6 +696,9 @@ void Server::Impl::restart(json new_hello) {
   events.clear();
   events_serial = 0;
   with_links = hello.value("links", false);
+  with_images = hello.value("images", false);
+  frames.clear();
+  frames_jpeg.clear();
   state = json();
   built_from = ~std::uint64_t{0};
   ++state_version;
@@ -696,6 +730,7 @@ Server::Server(const Endpoint& endpoint, json hello, LiveFeed* feed, const Limit
   s.feed = feed;
   hello["type"] = "hello";
   s.with_links = hello.value("links", false);
+  s.with_images = hello.value("images", false);
   if (hello.contains("scene") && hello["scene"].contains("bins_per_camera")) {
     s.bins_per_camera = hello["scene"]["bins_per_camera"];
   }

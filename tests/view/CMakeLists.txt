@@ -14,7 +14,7 @@ endif()
 
 find_program(NODE_EXECUTABLE node)
 if(NODE_EXECUTABLE AND TARGET wmaze)
-  set(node_tests live foxglove bad_clients reproduce events)
+  set(node_tests live foxglove bad_clients reproduce events camera)
   if(TARGET wmaze-sim AND TARGET wmaze_robot)
     list(APPEND node_tests sil)  # sim-run: wmaze-sim next to wmaze
   endif()

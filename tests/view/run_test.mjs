@@ -13,7 +13,7 @@ if (!fs.existsSync(path.join(here, "node_modules", "puppeteer-core")) ||
   process.exit(1);
 }
 const chromium = process.env.CHROMIUM || "/usr/bin/chromium";
-if (["live.test.mjs", "sil.test.mjs", "events.test.mjs"].includes(test) && !fs.existsSync(chromium)) {
+if (["live.test.mjs", "sil.test.mjs", "events.test.mjs", "camera.test.mjs"].includes(test) && !fs.existsSync(chromium)) {
   console.log(`FAILED: no browser at ${chromium} (Debian package chromium; ./run.sh installs it)`);
   process.exit(1);
 }

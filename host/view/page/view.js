@@ -47,6 +47,7 @@ function onHello(m) {
     view.stages = (view.stages || 1) + 1;
   }
   view.hello = m;
+  $("frames").replaceChildren();
   staticKey = null;
   camerasDrawnFor = null;
   eventsShown = -1;
@@ -102,6 +103,7 @@ function onState(m) {
   }
   view.episodesDone = view.episodes.length;
   if (m.recent_trails) { trails = m.recent_trails; trailsVersion += 1; }
+  if (m.frames_jpeg) showFrames(m.frames_jpeg);
   if (m.pose) {
     if (lastRobot && (Math.abs(lastRobot[0] - m.pose[0]) > 1e-6 || Math.abs(lastRobot[1] - m.pose[1]) > 1e-6)) view.robotMoves += 1;
     lastRobot = m.pose;
@@ -414,6 +416,19 @@ function drawCameras() {
       ctx.fillRect(x0 + (b * width) / bins + 1, canvas.height - 22 - h, width / bins - 2, h);
     }
   }
+}
+
+// Rendered runs: each camera's last image with the panels the pipeline found (JPEG, twice a second at most).
+function showFrames(jpegs) {
+  const box = $("frames");
+  while (box.children.length < jpegs.length) box.appendChild(document.createElement("img"));
+  while (box.children.length > jpegs.length) box.lastChild.remove();
+  jpegs.forEach((b64, i) => {
+    box.children[i].src = `data:image/jpeg;base64,${b64}`;
+    box.children[i].alt = `camera ${i}`;
+  });
+  view.framesShown = (view.framesShown || 0) + 1;
+  view.frameCount = jpegs.length;
 }
 
 // ---- SOM --------------------------------------------------------------------------------------------------

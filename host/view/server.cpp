@@ -14,6 +14,7 @@
 #include <future>
 #include <map>
 #include <mutex>
+#include <set>
 #include <stdexcept>
 #include <thread>
 
@@ -174,6 +175,7 @@ struct Session : std::enable_shared_from_this<Session> {
   std::size_t episode_cursor = 0;
   // Foxglove subscriptions: subscription id -> channel id; what each has been sent.
   std::map<std::uint32_t, std::uint32_t> subscriptions;
+  std::set<std::uint32_t> advertised;  // channel ids
   std::map<std::uint32_t, std::uint64_t> sent_version;
   std::map<std::uint32_t, std::size_t> sent_episodes;
   std::chrono::steady_clock::time_point last_scene{};
@@ -213,7 +215,7 @@ struct Session : std::enable_shared_from_this<Session> {
     if (foxglove) {
       server.count(&ServerStats::foxglove);
       send(std::make_shared<const std::string>(foxglove::server_info("wmaze view").dump()), false, true);
-      send(std::make_shared<const std::string>(foxglove::advertise(server.with_links, server.with_images).dump()), false, true);
+      advertise();
     } else {
       server.count(&ServerStats::pages);
       send(std::make_shared<const std::string>(server.hello_text), false, true);
@@ -343,6 +345,31 @@ struct Session : std::enable_shared_from_this<Session> {
                    });
   }
 
+  // Foxglove: advertises the channels of the run shown not advertised yet, unadvertises those it no longer has
+  // (a stage of reproduce with or without links or images).
+  void advertise() {
+    const json all = foxglove::advertise(server.with_links, server.with_images);
+    std::set<std::uint32_t> now;
+    json fresh = json::array();
+    for (const json& c : all["channels"]) {
+      const auto id = c["id"].get<std::uint32_t>();
+      now.insert(id);
+      if (!advertised.contains(id)) fresh.push_back(c);
+    }
+    json gone = json::array();
+    for (const std::uint32_t id : advertised) {
+      if (!now.contains(id)) gone.push_back(id);
+    }
+    std::erase_if(subscriptions, [&](const auto& s) { return !now.contains(s.second); });
+    advertised = std::move(now);
+    if (!gone.empty()) {
+      send(std::make_shared<const std::string>(json{{"op", "unadvertise"}, {"channelIds", gone}}.dump()), false, true);
+    }
+    if (!fresh.empty()) {
+      send(std::make_shared<const std::string>(json{{"op", "advertise"}, {"channels", fresh}}.dump()), false, true);
+    }
+  }
+
   // A new stage of the run (Server::restart): the page starts again from the new hello.
   void restart() {
     seen_state = 0;
@@ -351,7 +378,11 @@ struct Session : std::enable_shared_from_this<Session> {
     episode_cursor = 0;
     for (auto& [id, n] : sent_episodes) n = 0;
     for (auto& [id, v] : sent_version) v = 0;
-    if (!foxglove) send(std::make_shared<const std::string>(server.hello_text), false, true);
+    if (foxglove) {
+      advertise();
+    } else {
+      send(std::make_shared<const std::string>(server.hello_text), false, true);
+    }
   }
 
   void on_tick() {

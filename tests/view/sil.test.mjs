@@ -36,7 +36,7 @@ try {
   });
   const get = () => page.evaluate(() => {
     const v = window.wmazeView;
-    return { robot: v.robot, moves: v.robotMoves, rays: v.sonarRays || 0, links: v.state && v.state.links,
+    return { robot: v.robot, moves: v.robotMoves, rays: v.sonarRays || 0, links: v.state && v.state.links, drawn: v.linksDrawn,
              text: document.getElementById("links").textContent, finished: v.state && v.state.finished };
   });
   const a = await until("link counters on the page", async () => {
@@ -51,11 +51,16 @@ try {
        `the frame counters go up: ${a.links.frames} -> ${b.links.frames} (pioneer ${b.links.pioneer_frames}, IR ${b.links.ir_frames}), ${b.links.rejected} bytes rejected, ${b.links.reconnects} reconnects`);
   t.ok(b.moves > a.moves && (a.robot.x !== b.robot.x || a.robot.y !== b.robot.y),
        `the robot marker moves (${a.robot.x.toFixed(2)},${a.robot.y.toFixed(2)} -> ${b.robot.x.toFixed(2)},${b.robot.y.toFixed(2)})`);
-  const finite = b.links.sonar_m.filter((r) => r !== null && r > 0 && r < 5);
-  t.ok(b.links.sonar_m.length === 16 && finite.length >= 4 && b.rays === finite.length,
-       `sonar: 16 discs reported, ${finite.length} echoes under 5 m drawn as ${b.rays} rays`);
+  // The page draws after it has taken a message (at most 20 frames a second): look once it has drawn links.
+  const c = await until("the links drawn", async () => {
+    const s = await get();
+    return s.drawn && s.text ? s : null;
+  }, 10000).catch(() => b);
+  const finite = c.drawn ? c.drawn.sonar_m.filter((r) => r !== null && r > 0 && r < 5) : [];
+  t.ok(b.links.sonar_m.length === 16 && c.drawn && finite.length >= 4 && c.rays === finite.length,
+       `sonar: 16 discs reported, ${finite.length} echoes under 5 m drawn as ${c.rays} rays`);
   t.ok(b.links.ir === 0 || b.links.ir === 1, `the IR detector's level is known (${b.links.ir}; ${b.links.ir_events} detections)`);
-  t.ok(/frames \(pioneer \d+, IR \d+\).*IR detector: (nothing|PLATFORM)/.test(b.text), `the link line: "${b.text}"`);
+  t.ok(/frames \(pioneer \d+, IR \d+\).*IR detector: (nothing|PLATFORM)/.test(c.text), `the link line: "${c.text}"`);
   await page.screenshot({ path: outFile(args.out, "sil.png") });
   await until("a Foxglove links message", async () => foxLinks.length > 0, 20000).catch(() => null);
   const f = foxLinks.at(-1);

@@ -344,6 +344,7 @@ function drawLinks(ctx, t, pose, links, scene) {
     ctx.stroke();
   }
   view.sonarRays = rays;
+  view.linksDrawn = links;  // what the rays were drawn from (the state may be newer by the time one looks)
   if (links.ir === 1) {
     ctx.strokeStyle = "#1a9a3a";
     ctx.lineWidth = 4;

@@ -14,6 +14,7 @@
 #endif
 #include "learn/random.hpp"
 #include "lab_reproduce.hpp"
+#include "live_view.hpp"
 #include "progress.hpp"
 #include "rendered_robot.hpp"
 #include "report.hpp"
@@ -96,7 +97,8 @@ ExperimentCell blob_finder_cell(const RunOptions& o, const Prepared& p, bool sin
 #ifdef WMAZE_HAS_DEVICES
 // The same trials through wmaze-sim: firmware cores on ptys, the emulated sonar ring and IR board, SIM_SET_POSE
 // starts, every perception an image set from the camera socket through the pipeline (PioneerRobot).
-DeviceRunResult run_over_sil(const RunOptions& o, const Prepared& p, bool single_corner, const experiment::ProgressFn& progress) {
+DeviceRunResult run_over_sil(const RunOptions& o, const Prepared& p, bool single_corner, const experiment::ProgressFn& progress,
+                             const LinkSink& links) {
   Prepared q = p;
   if (single_corner) q.scenario.scenario.starts.resize(1);
   SimProcess sim(sim_program(),
@@ -107,7 +109,7 @@ DeviceRunResult run_over_sil(const RunOptions& o, const Prepared& p, bool single
   d.ir = sim.ir();
   d.camera = sim.camera();
   d.vision = true;
-  DeviceRunResult r = run_on_devices(o, q, d, progress);
+  DeviceRunResult r = run_on_devices(o, q, d, progress, nullptr, links);
   sim.stop();
   return r;
 }
@@ -152,7 +154,7 @@ std::string floor_of(const world::Scenario& s, bool single_corner) {
 bool is_lab_experiment(const std::string& id) { return id == "lab-single-corner" || id == "lab-four-corner"; }
 
 int reproduce_lab(const std::string& id, int trials, const RunOptions& base, const std::filesystem::path& folder,
-                  bool sil, TrialEngine& engine) {
+                  bool sil, TrialEngine& engine, view::LiveView* live) {
   const bool single = id == "lab-single-corner";
 #ifndef WMAZE_HAS_DEVICES
   if (sil) throw UsageError("--sil: this build has no device clients (host/robot)");
@@ -191,12 +193,21 @@ int reproduce_lab(const std::string& id, int trials, const RunOptions& base, con
   // The rendered cameras, then the blob finder and the random walk: two stages of the journal.
   std::vector<Variant> variants;
   const auto r0 = std::chrono::steady_clock::now();
+  const auto show = [&](const std::string& what, bool links, bool images = false) {
+    if (live == nullptr) return;
+    view::RunInfo info = live_run_info(o, s, "reproduce " + id + " (" + what + ")", links);
+    info.images = images;
+    if (single) info.extra["starts"] = "the first only";
+    live->stage(s, &p.som.som, info);
+  };
+  show("rendered cameras", false, true);
   const std::vector<ExperimentCell> rendered{rendered_cell(o, p, single, vcfg, vision_text)};
   const auto rendered_results = engine.run_experiments(id + ".rendered", rendered, "  " + id + " (rendered cameras)");
   const double rendered_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - r0).count();
   constexpr int kRandomWalkEpisodes = 400;
   const std::vector<ExperimentCell> plain{blob_finder_cell(o, p, single),
                                           blob_finder_cell(random_walk_options(o, kRandomWalkEpisodes), p, single)};
+  show("blob finder and random walk", false);
   const auto plain_results = engine.run_experiments(id + ".blob-finder", plain, "  " + id + " (blob finder, random walk)");
   if (!rendered_results || !plain_results) return 0;  // a shard: its trials are in the journal
   variants.push_back({"rendered cameras + pipeline", run_result(rendered[0].config, (*rendered_results)[0])});
@@ -207,7 +218,11 @@ int reproduce_lab(const std::string& id, int trials, const RunOptions& base, con
     const std::int64_t total = static_cast<std::int64_t>(o.trials) * (o.training + 2 * o.evaluation);
     ProgressBar sil_bar("  " + id + " (over the SIL links)");
     const auto s0 = std::chrono::steady_clock::now();
-    const DeviceRunResult d = run_over_sil(o, p, single, [&](const experiment::Progress& pr) { sil_bar.update(pr.episodes_done, total); });
+    show("over the SIL links", true);
+    LinkSink links;
+    if (live != nullptr) links = [feed = &live->feed()](const view::LinkCounters& c) { feed->set_links(c); };
+    const DeviceRunResult d = run_over_sil(o, p, single, [&](const experiment::Progress& pr) { sil_bar.update(pr.episodes_done, total); },
+                                           links);
     sil_bar.finish();
     char buf[256];
     std::snprintf(buf, sizeof buf, "  over the SIL links: %llu steps, %llu avoidances, %.0f s robot time in %.1f s wall (%.0fx real time), "

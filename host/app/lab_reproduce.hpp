@@ -5,6 +5,7 @@
 #include <string>
 
 #include "run_options.hpp"
+#include "view/live.hpp"
 
 namespace wmaze::app {
 
@@ -16,7 +17,8 @@ class TrialEngine;
 // are also made over the SIL links (outside the journal): wmaze-sim (next to the program) on ptys, its camera
 // socket's images through the pipeline (wmaze sim-run --vision), one trial after another. A shard prints nothing
 // after the header.
+// live: the view to show each run in (nullptr: none).
 int reproduce_lab(const std::string& id, int trials, const RunOptions& base, const std::filesystem::path& folder,
-                  bool sil, TrialEngine& engine);
+                  bool sil, TrialEngine& engine, view::LiveView* live = nullptr);
 
 }  // namespace wmaze::app

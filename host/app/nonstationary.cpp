@@ -103,6 +103,7 @@ std::optional<experiment::ExperimentResult> NsRunner::run_config(const experimen
     return std::make_unique<SimRobot>(
         s, learn::split_seed(seed, static_cast<std::uint64_t>(trial), learn::Stream::sensor_noise));
   };
+  if (before_run_) before_run_(c, what);
   if (engine_ != nullptr) {
     ExperimentCell cell{c, factory, prepared_.state_function(),
                         {{"robot", "sim"},

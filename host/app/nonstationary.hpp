@@ -3,6 +3,7 @@
 #pragma once
 
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <optional>
 #include <string>
@@ -81,6 +82,10 @@ class NsRunner {
   std::optional<NsResult> try_run(const NsSpec& spec);
   NsResult run(const NsSpec& spec);  // throws std::logic_error for a shard
   [[nodiscard]] const Prepared& prepared() const { return prepared_; }
+  // Called before each run of trials with its configuration and what it is (the live view shows each).
+  void set_before_run(std::function<void(const experiment::ExperimentConfig&, const std::string&)> f) {
+    before_run_ = std::move(f);
+  }
   [[nodiscard]] const RunOptions& options() const { return base_; }
   // Writes folder/<slug>/ (the learner's run folder, phases.json, baseline-<k>/ run folders).
   void write(const std::filesystem::path& folder, const NsResult& r);
@@ -96,6 +101,7 @@ class NsRunner {
   TrialEngine* engine_;
   std::string stage_prefix_;
   std::map<std::tuple<double, double, int, int>, std::optional<Baseline>> baselines_;
+  std::function<void(const experiment::ExperimentConfig&, const std::string&)> before_run_;
 };
 
 // Trial-mean moves per training episode, and a trailing moving average (window w, partial at the start).

@@ -488,12 +488,25 @@ bool is_nonstationary_id(const std::string& id) { return std::find(kIds.begin(),
 
 nlohmann::json reproduce_nonstationary(const std::string& id, int trials, const RunOptions& base,
                                        const LoadedScenario& scenario, const std::filesystem::path& folder,
-                                       TrialEngine& engine) {
+                                       TrialEngine& engine, view::LiveView* live) {
   NsRunner runner(base, scenario, &engine, id + ".");
+  if (live != nullptr) {
+    runner.set_before_run([live, &runner, id](const experiment::ExperimentConfig& c, const std::string& what) {
+      const Prepared& p = runner.prepared();
+      view::RunInfo info;
+      info.command = "wmaze reproduce " + id + ": " + what + ", " + std::to_string(c.trials) + " trial(s) of " +
+                     std::to_string(c.training_episodes) + " training episodes";
+      info.trials = c.trials;
+      info.episodes_per_trial = c.training_episodes + c.evaluation_episodes * (c.untrained_level ? 2 : 1);
+      info.extra = {{"seed", c.seed}};
+      live->stage(p.scenario.scenario, &p.som.som, info);
+    });
+  }
   const std::filesystem::path dir = folder / id;
   std::filesystem::create_directories(dir);
   nlohmann::json result;
   if (id == "mlp") {
+    if (live != nullptr) live->unobserved(runner.prepared().scenario.scenario, "wmaze reproduce mlp: not shown in the view");
     result = mlp(runner, engine, dir, trials);
     if (result.is_null()) return nullptr;
   } else {

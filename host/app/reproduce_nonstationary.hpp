@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "run_options.hpp"
+#include "view/live.hpp"
 
 namespace wmaze::app {
 
@@ -18,9 +19,9 @@ class TrialEngine;
 
 // Runs one id (trials 0: the thesis' counts) through the engine's journal (a stage per run: "<id>.<run>", and "mlp"),
 // prints its tables and verdicts, writes folder/<id>/... and the plots. Null when the engine runs a shard (its
-// trials are in the journal, nothing is printed).
+// trials are in the journal, nothing is printed). live: the view that shows each run of trials (nullptr: none).
 [[nodiscard]] nlohmann::json reproduce_nonstationary(const std::string& id, int trials, const RunOptions& base,
                                                      const LoadedScenario& scenario, const std::filesystem::path& folder,
-                                                     TrialEngine& engine);
+                                                     TrialEngine& engine, view::LiveView* live = nullptr);
 
 }  // namespace wmaze::app

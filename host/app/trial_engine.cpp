@@ -17,6 +17,7 @@
 #include "cli/number_options.hpp"
 #include "cli/numbers.hpp"
 #include "cli/version.hpp"
+#include "experiment/observer.hpp"
 #include "journal.hpp"
 #include "learn/random.hpp"
 #include "progress.hpp"
@@ -669,11 +670,14 @@ std::optional<TrialEngine::Trials> TrialEngine::run_units(const std::string& sta
     const auto local = [&](std::size_t i) {
       const Unit& u = todo[i];
       experiment::TrialResult r;
+      experiment::set_observed_unit({u.cell, u.trial});  // for the live view: which trial of which cell this is
       try {
         r = work.run(u, on_episode);
       } catch (const StopNow&) {
+        experiment::set_observed_unit({});
         return;  // the second signal: this trial is dropped, the journal keeps the finished ones
       }
+      experiment::set_observed_unit({});
       running_episodes -= episodes_of_unit(u);
       keep(u, std::move(r), nullptr);
     };

@@ -28,7 +28,8 @@ void add_view_options(CLI::App& cmd, ViewOptions& o) {
   cmd.add_option("--view-speed", o.speed, "Moves per second of the trial shown (0: as fast as it runs)")
       ->check(cli::range(0.0, 10000.0))
       ->capture_default_str();
-  cmd.add_flag("--view-wait", o.wait, "Start the run once a page or Foxglove client is connected");
+  cmd.add_flag("--view-wait", o.wait,
+               "Start the run once a page has drawn its first state (or a Foxglove client is connected)");
   cmd.add_flag("--view-hold", o.hold, "After the run, keep serving the view until Ctrl-C");
 }
 
@@ -38,6 +39,8 @@ nlohmann::json live_hello(const world::Scenario& scenario, const learn::Som* som
                           {"scene", scene_json(scenario)},
                           {"run", {{"trials", run.trials}, {"episodes_per_trial", run.episodes_per_trial}}}};
   for (const auto& [key, value] : run.extra.items()) hello["run"][key] = value;
+  if (run.links) hello["links"] = true;
+  if (run.images) hello["images"] = true;
   if (som != nullptr) {
     hello["som"] = {{"width", som->width()}, {"height", som->height()}, {"nodes", som->nodes()}};
     hello["map"] = to_json(node_map(scenario, *som));
@@ -62,7 +65,7 @@ LiveView::LiveView(const ViewOptions& options, const world::Scenario& scenario, 
   std::fprintf(stderr, "wmaze: live view at %s (Foxglove: ws://%s)\n", server_->url().c_str(),
                server_->url().substr(7).c_str());
   if (options.wait) {
-    std::fprintf(stderr, "wmaze: waiting for a page or Foxglove client to connect...\n");
+    std::fprintf(stderr, "wmaze: waiting for a page (or a Foxglove client) to connect and be ready...\n");
     while (!server_->wait_for_client(std::chrono::seconds(1))) {
     }
     std::fprintf(stderr, "wmaze: a client is connected; the run starts\n");
@@ -77,6 +80,22 @@ void LiveView::finish() {
   experiment::set_episode_observer(nullptr);
   feed_->mark_finished();
   server_->flush(std::chrono::milliseconds(200));
+}
+
+void LiveView::stage(const world::Scenario& scenario, const learn::Som* som, const RunInfo& run) {
+  experiment::set_episode_observer(nullptr);
+  feed_->restart(run.episodes_per_trial, scenario.platform.centre.x, scenario.platform.centre.y,
+                 som != nullptr ? som->nodes() : 0);
+  server_->restart(live_hello(scenario, som, run));
+  experiment::set_episode_observer(feed_.get());
+}
+
+void LiveView::unobserved(const world::Scenario& scenario, const std::string& why) {
+  experiment::set_episode_observer(nullptr);
+  feed_->restart(0, scenario.platform.centre.x, scenario.platform.centre.y, 0);
+  RunInfo info;
+  info.command = why;
+  server_->restart(live_hello(scenario, nullptr, info));
 }
 
 LiveView::~LiveView() {

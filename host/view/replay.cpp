@@ -2,12 +2,15 @@
 #include "replay.hpp"
 
 #include <fstream>
+#include <initializer_list>
+#include <limits>
 #include <map>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "cli/numbers.hpp"
+#include "files/csv.hpp"
 #include "learn/som.hpp"
 #include "scene.hpp"
 #include "sim/world/scenario.hpp"
@@ -26,41 +29,19 @@ std::string read_file(const std::filesystem::path& p) {
   return s.str();
 }
 
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> out;
-  std::string field;
-  std::istringstream in(line);
-  while (std::getline(in, field, ',')) out.push_back(field);
-  if (!line.empty() && line.back() == ',') out.emplace_back();
-  return out;
-}
-
-// A CSV file as rows of named fields; throws naming the file, line and column when one is missing.
+// A CSV file as rows of named fields (the project's one reader), its errors as ReplayError; numbers are checked as
+// the command line's are, and "nan" is a real number here (a run writes it for an unmeasured value).
 class Csv {
  public:
-  Csv(const std::filesystem::path& path, const std::vector<std::string>& required) : path_(path) {
-    std::istringstream in(read_file(path));
-    std::string line;
-    if (!std::getline(in, line)) throw ReplayError(path.string() + ": empty (no header line)");
-    const auto names = split(line);
-    for (std::size_t i = 0; i < names.size(); ++i) column_[names[i]] = i;
-    for (const std::string& r : required) {
-      if (!column_.contains(r)) throw ReplayError(path.string() + ": line 1: no column \"" + r + "\"");
-    }
-    while (std::getline(in, line)) {
-      if (line.empty()) continue;
-      rows_.push_back(split(line));
-      if (rows_.back().size() != names.size()) {
-        throw ReplayError(path.string() + ": line " + std::to_string(rows_.size() + 1) + ": " +
-                          std::to_string(rows_.back().size()) + " fields, the header has " +
-                          std::to_string(names.size()));
-      }
+  Csv(const std::filesystem::path& path, std::initializer_list<std::string_view> required) {
+    try {
+      table_ = files::read_csv(path, required);
+    } catch (const files::CsvError& e) {
+      throw ReplayError(e.what());
     }
   }
-  [[nodiscard]] std::size_t size() const { return rows_.size(); }
-  [[nodiscard]] const std::string& text(std::size_t row, const std::string& name) const {
-    return rows_[row][column_.at(name)];
-  }
+  [[nodiscard]] std::size_t size() const { return table_.rows.size(); }
+  [[nodiscard]] const std::string& text(std::size_t row, std::string_view name) const { return table_.at(row, name); }
   [[nodiscard]] long long whole(std::size_t row, const std::string& name) const {
     try {
       return cli::whole_in(name, text(row, name), {-1e12, 1e12});
@@ -77,15 +58,13 @@ class Csv {
       throw ReplayError(where(row) + e.what());
     }
   }
-  [[nodiscard]] bool has(const std::string& name) const { return column_.contains(name); }
+  [[nodiscard]] bool has(std::string_view name) const { return table_.has_column(name); }
 
  private:
   [[nodiscard]] std::string where(std::size_t row) const {
-    return path_.string() + ": line " + std::to_string(row + 2) + ": ";
+    return table_.source + ": line " + std::to_string(table_.lines.at(row)) + ": ";
   }
-  std::filesystem::path path_;
-  std::map<std::string, std::size_t> column_;
-  std::vector<std::vector<std::string>> rows_;
+  files::CsvTable table_;
 };
 
 int phase_number(const std::string& name, const std::string& where) {

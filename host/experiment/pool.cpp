@@ -46,15 +46,7 @@ PoolScenario load_pool_scenario(const std::filesystem::path& file) {
   r.only_keys(t, "", {"name", "assumptions", "pool", "swim", "tasks", "place_cells"});
   PoolScenario s;
   if (auto name = r.maybe_string(t, "", "name")) s.name = *name;
-  if (const toml::node* n = t.get("assumptions")) {
-    const toml::array* a = n->as_array();
-    if (a == nullptr) r.fail(n, "assumptions", "must be an array of strings");
-    for (std::size_t i = 0; i < a->size(); ++i) {
-      auto str = a->get(i)->value_exact<std::string>();
-      if (!str) r.fail(a->get(i), Reader::index("assumptions", i), "must be a string");
-      s.assumptions.push_back(*str);
-    }
-  }
+  s.assumptions = r.maybe_strings(t, "", "assumptions");
   const toml::table& pool = r.table(t, "", "pool");
   r.only_keys(pool, "pool", {"radius_m", "platform_radius_m", "starts", "platforms"});
   s.radius_m = r.number_in(pool, "pool", "radius_m", 0.1, 100.0);

@@ -366,15 +366,7 @@ Scenario build(const toml::table& root, std::string source) {
   Scenario s;
   s.source = source;
   s.name = r.string(root, "", "name");
-  if (const toml::node* n = root.get("assumptions")) {
-    const toml::array* a = n->as_array();
-    if (a == nullptr) r.fail(n, "assumptions", "must be an array of strings");
-    for (std::size_t i = 0; i < a->size(); ++i) {
-      auto str = a->get(i)->value_exact<std::string>();
-      if (!str) r.fail(a->get(i), Reader::index("assumptions", i), "must be a string");
-      s.assumptions.push_back(*str);
-    }
-  }
+  s.assumptions = r.maybe_strings(root, "", "assumptions");
   read_walls(r, root, s);
   read_panels(r, root, s);
   read_cameras(r, root, s);

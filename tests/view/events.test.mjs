@@ -22,9 +22,14 @@ try {
   // Keep every event the page is sent (it shows the last 20).
   await page.evaluate(() => {
     window.seenEvents = new Map();
+    // And the learner line of a run with forgetting: the run takes a second or two and each stage starts the page
+    // again, so the line is kept when seen rather than read once.
+    window.learnerSeen = "";
     setInterval(() => {
       const s = window.wmazeView.state;
       if (s && s.events) for (const e of s.events) window.seenEvents.set(`${window.wmazeView.stages}/${e.serial}`, { ...e, command: window.wmazeView.hello.command });
+      const line = document.querySelector("#learner")?.textContent ?? "";
+      if (/forgetting f_p/.test(line)) window.learnerSeen = line;
     }, 5);
   });
   const shown = await until("a forgetting event on the page", async () => {
@@ -32,7 +37,8 @@ try {
     return n.length ? n : null;
   }, 90000).catch(() => []);
   t.ok(shown.length > 0, `the page lists forgetting events (${shown.length}; first: "${shown[0]}")`);
-  const learnerLine = await page.$eval("#learner", (el) => el.textContent);
+  const learnerLine = await until("the learner line of a run with forgetting",
+                                  async () => (await page.evaluate(() => window.learnerSeen)) || null, 30000).catch(() => "");
   t.ok(/eligibility trace: \d+ inputs; TD error -?[0-9.]+; forgetting f_p [0-9.]+/.test(learnerLine), `the learner line: "${learnerLine}"`);
   await page.screenshot({ path: outFile(args.out, "events.png") });
   const code = await exited(live.child, 120000);

@@ -14,6 +14,7 @@
 #include <sstream>
 #include <string>
 #include <string_view>
+#include <vector>
 #include <toml++/toml.h>
 
 namespace wmaze::files {
@@ -156,6 +157,22 @@ class TomlReader {
   std::optional<std::string> maybe_string(const toml::table& t, std::string_view path, std::string_view key) const {
     if (t.get(key) == nullptr) return std::nullopt;
     return string(t, path, key);
+  }
+
+  // An array of strings; empty when the key is absent.
+  std::vector<std::string> maybe_strings(const toml::table& t, std::string_view path, std::string_view key) const {
+    std::vector<std::string> out;
+    const toml::node* n = t.get(key);
+    if (n == nullptr) return out;
+    const std::string list = join(path, key);
+    const toml::array* a = n->as_array();
+    if (a == nullptr) fail(n, list, "must be an array of strings");
+    for (std::size_t i = 0; i < a->size(); ++i) {
+      auto s = a->get(i)->value_exact<std::string>();
+      if (!s) fail(a->get(i), index(list, i), "must be a string");
+      out.push_back(*s);
+    }
+    return out;
   }
 
   // [x, y]; `what` says what the pair is ("a point [x, y] in metres").

@@ -1,5 +1,5 @@
 // The view's cost and latency, measured side by side (a benchmark, not a test; docs/view.md has the figures):
-//   node tests/view/bench.mjs --wmaze build/bin/wmaze --out /tmp/view-bench [--rounds 7] [--trials 25]
+//   node tests/view/bench.mjs --wmaze build/bin/wmaze --out runs/view-bench [--rounds 7] [--trials 25]
 //        [--before OTHER_WMAZE]   (also the page with another build, e.g. main's, in the same rounds)
 // 1. `wmaze train --trials N` without --view, with --view and no client, with --view and one browser page,
 //    interleaved round by round; the time of the run itself (run_seconds of --json: the trials alone).

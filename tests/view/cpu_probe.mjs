@@ -1,5 +1,5 @@
 // Where the browser's time goes while it shows a long run at full speed (a measurement, not a test):
-//   node tests/view/cpu_probe.mjs --wmaze build/bin/wmaze --out /tmp/probe [--fps N]
+//   node tests/view/cpu_probe.mjs --wmaze build/bin/wmaze --out runs/probe [--fps N]
 // `wmaze train --trials 3000 --threads 1 --view`, the page loaded and drawing; then over 4 s: the CPU time of each
 // of chromium's processes (/proc), the renderer's main-thread durations (puppeteer's page.metrics()), the page's
 // draws and messages per second. --fps caps the page's drawing (its ?fps= parameter; default 20).

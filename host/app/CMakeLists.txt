@@ -1,36 +1,15 @@
 # The wmaze program: one binary, one subcommand per experiment-facing task.
-# wmaze_app holds SimRobot and the experiment commands (train, reproduce, sweep) so tests can link them.
-if(TARGET wmaze_experiment AND TARGET wmaze_world AND TARGET wmaze_learn)
-  add_library(wmaze_app STATIC
-    som_cache.cpp
-    run_options.cpp
-    som_seeds.cpp
-    report.cpp
-    cmd_train.cpp
-    catalogue.cpp
-    cmd_reproduce.cpp
-    reproduce_models.cpp
-    cmd_sweep.cpp
-    nonstationary.cpp
-    reproduce_nonstationary.cpp
-    plot.cpp
-    cmd_plot.cpp
-    journal.cpp
-    trial_engine.cpp
-    cmd_merge.cpp
-
-    cmd_view.cpp
-    live_view.cpp)
+# wmaze_app holds the commands (train, reproduce, sweep, plot, merge, view, run...) so tests can link them; what they
+# run is below it: host/reproduce (the experiments), host/run (trials, options, journal), host/report.
+if(TARGET wmaze_reproduce)
+  add_library(wmaze_app STATIC cmd_train.cpp cmd_reproduce.cpp cmd_sweep.cpp cmd_plot.cpp cmd_merge.cpp cmd_view.cpp)
   target_include_directories(wmaze_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/host ${PROJECT_SOURCE_DIR})
-  target_link_libraries(wmaze_app PUBLIC wmaze_experiment wmaze_learn wmaze_world wmaze::cli wmaze::files nlohmann_json::nlohmann_json
-    wmaze::view PRIVATE fmt::fmt ZLIB::ZLIB)  # fmt: plot.cpp, reproduce_nonstationary.cpp, journal.cpp; zlib: crc32
-  target_compile_definitions(wmaze_app PRIVATE WMAZE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_link_libraries(wmaze_app PUBLIC wmaze_reproduce wmaze_run wmaze_report wmaze::cli wmaze::files
+    nlohmann_json::nlohmann_json wmaze::view)
   wmaze_warnings(wmaze_app)
   # The device-driving commands (run, sim-run, devices, bench sil) over host/robot and host/io.
   if(TARGET wmaze_robot)
-    target_sources(wmaze_app PRIVATE device_run.cpp sim_process.cpp cmd_run.cpp cmd_devices.cpp cmd_bench_sil.cpp)
-    target_link_libraries(wmaze_app PUBLIC wmaze_robot)
-    target_compile_definitions(wmaze_app PUBLIC WMAZE_HAS_DEVICES)
+    target_sources(wmaze_app PRIVATE cmd_run.cpp cmd_devices.cpp cmd_bench_sil.cpp)
   endif()
   # GCC 12 at -O3 reports std::string's operator+ as overlapping memcpy (GCC bug 105329, a false positive).
   if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
@@ -48,21 +27,11 @@ endif()
 wmaze_warnings(wmaze)
 
 # The camera and vision subcommands (render, vision, vision calibrate) in their own library.
-add_library(wmaze_app_vision STATIC
-  vision_app.cpp
-  camera_perception.cpp
-  cmd_render.cpp
-  cmd_vision.cpp)
+add_library(wmaze_app_vision STATIC cmd_render.cpp cmd_vision.cpp)
 target_include_directories(wmaze_app_vision PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/host ${PROJECT_SOURCE_DIR})
-target_link_libraries(wmaze_app_vision PUBLIC wmaze_render wmaze_vision wmaze_camera wmaze::cli nlohmann_json::nlohmann_json)
-target_compile_definitions(wmaze_app_vision PRIVATE WMAZE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(wmaze_app_vision PUBLIC wmaze_run_vision wmaze::cli nlohmann_json::nlohmann_json)
 wmaze_warnings(wmaze_app_vision)
 target_link_libraries(wmaze PRIVATE wmaze_app_vision)
-# The lab experiments with rendered cameras (reproduce lab-*) join the experiment commands.
-if(TARGET wmaze_app)
-  target_sources(wmaze_app PRIVATE rendered_robot.cpp cmd_reproduce_lab.cpp)
-  target_link_libraries(wmaze_app PUBLIC wmaze_app_vision)
-endif()
 target_compile_definitions(wmaze PRIVATE WMAZE_HAS_VISION)
 
 # wmaze-mpi: train, sweep and reproduce with the trials handed out to MPI ranks (Open MPI from Debian's packages);

@@ -9,11 +9,11 @@
 #include <vector>
 
 #include "cli/number_options.hpp"
-#include "device_run.hpp"
-#include "progress.hpp"
+#include "run/device_run.hpp"
+#include "run/progress.hpp"
 #include "robot/arcos_client.hpp"
 #include "sil_commands.hpp"
-#include "sim_process.hpp"
+#include "run/sim_process.hpp"
 #include "wmaze/protocol/commands.hpp"
 
 namespace wmaze::app {

@@ -9,10 +9,10 @@
 #include <set>
 
 #include "commands.hpp"
-#include "journal.hpp"
-#include "progress.hpp"
-#include "run_options.hpp"
-#include "trial_engine.hpp"
+#include "run/journal.hpp"
+#include "run/progress.hpp"
+#include "run/run_options.hpp"
+#include "run/trial_engine.hpp"
 
 namespace wmaze::app {
 

@@ -4,7 +4,7 @@
 #include <memory>
 
 #include "cmd_plot.hpp"
-#include "plot.hpp"
+#include "report/plot.hpp"
 
 namespace wmaze::app {
 

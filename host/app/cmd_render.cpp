@@ -7,7 +7,7 @@
 
 #include "sim/world/blob_finder.hpp"
 #include "sim/world/render.hpp"
-#include "vision_app.hpp"
+#include "run/vision_app.hpp"
 #include "vision_commands.hpp"
 
 namespace wmaze::app {

@@ -2,19 +2,19 @@
 #include <iostream>
 #include <memory>
 
-#include "device_run.hpp"
-#include "live_view.hpp"
+#include "run/device_run.hpp"
+#include "run/live_view.hpp"
 #include "io/camera_source.hpp"
 #include "io/image_file.hpp"
 #include "vision/vision_config.hpp"
-#include "vision_app.hpp"
+#include "run/vision_app.hpp"
 #include "experiment/results.hpp"
-#include "progress.hpp"
+#include "run/progress.hpp"
 #include "robot/link_session.hpp"
 #include "robot/position_fix.hpp"
 #include "io/serial_port.hpp"
 #include "sil_commands.hpp"
-#include "sim_process.hpp"
+#include "run/sim_process.hpp"
 
 namespace wmaze::app {
 

@@ -9,10 +9,10 @@
 
 #include "commands.hpp"
 #include "experiment/results.hpp"
-#include "report.hpp"
-#include "journal.hpp"
-#include "run_options.hpp"
-#include "trial_engine.hpp"
+#include "report/report.hpp"
+#include "run/journal.hpp"
+#include "run/run_options.hpp"
+#include "run/trial_engine.hpp"
 #include "sim/world/kinematics.hpp"
 
 namespace wmaze::app {

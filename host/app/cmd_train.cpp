@@ -6,11 +6,11 @@
 
 #include "commands.hpp"
 #include "experiment/results.hpp"
-#include "progress.hpp"
-#include "report.hpp"
-#include "run_options.hpp"
-#include "trial_engine.hpp"
-#include "live_view.hpp"
+#include "run/progress.hpp"
+#include "report/report.hpp"
+#include "run/run_options.hpp"
+#include "run/trial_engine.hpp"
+#include "run/live_view.hpp"
 
 namespace wmaze::app {
 

@@ -7,7 +7,7 @@
 #include <thread>
 
 #include "cli/number_options.hpp"
-#include "run_options.hpp"
+#include "run/run_options.hpp"
 #include "view/live.hpp"
 #include "view/replay.hpp"
 #include "view/server.hpp"

@@ -24,9 +24,9 @@
 #include "vision/overlay.hpp"
 #include "vision/panel_pipeline.hpp"
 #include "vision/vision_config.hpp"
-#include "camera_perception.hpp"
-#include "progress.hpp"
-#include "vision_app.hpp"
+#include "run/camera_perception.hpp"
+#include "run/progress.hpp"
+#include "run/vision_app.hpp"
 #include "vision_commands.hpp"
 
 namespace wmaze::app {

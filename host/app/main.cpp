@@ -7,7 +7,7 @@
 #include "cli/number_options.hpp"
 #include "cli/parse.hpp"
 #include "cli/version.hpp"
-#include "progress.hpp"
+#include "run/progress.hpp"
 
 #ifdef WMAZE_HAS_VISION
 #include "vision_commands.hpp"
@@ -16,7 +16,7 @@
 #include "cmd_plot.hpp"
 #include "cmd_view.hpp"
 #include "commands.hpp"
-#include "run_options.hpp"
+#include "run/run_options.hpp"
 #include "sim/world/scenario.hpp"
 #endif
 #ifdef WMAZE_HAS_DEVICES

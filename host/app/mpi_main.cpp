@@ -25,10 +25,10 @@
 #include "cli/parse.hpp"
 #include "cli/version.hpp"
 #include "commands.hpp"
-#include "progress.hpp"
-#include "run_options.hpp"
+#include "run/progress.hpp"
+#include "run/run_options.hpp"
 #include "sim/world/scenario.hpp"
-#include "trial_engine.hpp"
+#include "run/trial_engine.hpp"
 
 namespace {
 

@@ -6,7 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "run_command.hpp"
-#include "run_options.hpp"
+#include "run/run_options.hpp"
 #include "sim_fixture.hpp"
 
 namespace wmaze::app {

@@ -6,10 +6,10 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "nonstationary.hpp"
-#include "plot.hpp"
-#include "run_options.hpp"
-#include "sim_robot.hpp"
+#include "reproduce/nonstationary.hpp"
+#include "report/plot.hpp"
+#include "run/run_options.hpp"
+#include "run/sim_robot.hpp"
 
 namespace wmaze::app {
 namespace {

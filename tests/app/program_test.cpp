@@ -10,10 +10,10 @@
 
 #include <nlohmann/json.hpp>
 
-#include "catalogue.hpp"
-#include "reproduce_nonstationary.hpp"
+#include "reproduce/catalogue.hpp"
+#include "reproduce/moving_platform.hpp"
 #include "run_command.hpp"
-#include "run_options.hpp"
+#include "run/run_options.hpp"
 
 namespace {
 
@@ -72,7 +72,7 @@ TEST(Program, an_unknown_option_or_value_exits_2) {
 }
 
 // The catalogue is the one list of experiments: --list prints it, `all` and the groups expand from it, and the
-// non-stationary module runs exactly the ids it lists under that group.
+// dispatch runs each id through the function its entry names.
 TEST(Catalogue, list_json_names_every_id_and_the_groups_expand_as_before) {
   const Ran r = wmaze::test::run_command(std::string(WMAZE_PROGRAM) + " reproduce --list --json 2>/dev/null");
   ASSERT_EQ(r.code, 0) << r.output;
@@ -85,11 +85,15 @@ TEST(Catalogue, list_json_names_every_id_and_the_groups_expand_as_before) {
     if (e.at("group") == "nonstationary") nonstationary.push_back(ids.back());
     if (e.at("id") == "all") all = e.at("runs");
   }
-  EXPECT_EQ(nonstationary, wmaze::app::nonstationary_ids());
+  EXPECT_EQ(nonstationary, wmaze::app::ids_in_group("nonstationary"));
   ASSERT_TRUE(all.is_array());
-  EXPECT_EQ(all.size(), 5u + wmaze::app::nonstationary_ids().size());  // the stationary five, then the rest
+  EXPECT_EQ(all.size(), 5u + nonstationary.size());  // the stationary five, then the rest
   EXPECT_EQ(all[0], "sweep-som8");
   EXPECT_EQ(ids, wmaze::app::catalogue_names());
+  // The catalogue is also the dispatch: every experiment has the function that runs it, a group has none.
+  for (const wmaze::app::CatalogueEntry& e : wmaze::app::catalogue()) {
+    EXPECT_EQ(e.run == nullptr, e.group == "group") << e.id;
+  }
   EXPECT_EQ(run("reproduce lab-nowhere").code, 2);
 }
 

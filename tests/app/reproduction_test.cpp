@@ -3,7 +3,7 @@
 
 #include <filesystem>
 
-#include "run_options.hpp"
+#include "run/run_options.hpp"
 #include "sim_fixture.hpp"
 
 namespace wmaze::app {

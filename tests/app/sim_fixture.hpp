@@ -6,7 +6,7 @@
 #include <memory>
 #include <string>
 
-#include "run_options.hpp"
+#include "run/run_options.hpp"
 
 namespace wmaze::app::testing {
 

@@ -1,8 +1,8 @@
 // SimRobot: the Robot interface over the simulated world behaves like the world itself.
 #include <gtest/gtest.h>
 
-#include "sim_robot.hpp"
-#include "run_options.hpp"
+#include "run/sim_robot.hpp"
+#include "run/run_options.hpp"
 
 namespace wmaze::app {
 namespace {

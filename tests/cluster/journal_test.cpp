@@ -11,9 +11,9 @@
 #include <fstream>
 #include <limits>
 
-#include "journal.hpp"
-#include "run_options.hpp"
-#include "trial_engine.hpp"
+#include "run/journal.hpp"
+#include "run/run_options.hpp"
+#include "run/trial_engine.hpp"
 
 namespace {
 

@@ -27,7 +27,7 @@
 
 #include "robot/arcos_client.hpp"
 #include "free_port.hpp"
-#include "sim_process.hpp"
+#include "run/sim_process.hpp"
 
 namespace wmaze {
 namespace {

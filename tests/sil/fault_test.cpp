@@ -24,10 +24,10 @@
 #include <asio/io_context.hpp>
 
 #include "robot/arcos_client.hpp"
-#include "run_options.hpp"
+#include "run/run_options.hpp"
 #include "wmaze/protocol/commands.hpp"
 #include "sim/world/kinematics.hpp"
-#include "sim_process.hpp"
+#include "run/sim_process.hpp"
 
 namespace wmaze {
 namespace {

@@ -7,12 +7,12 @@
 #include <limits>
 #include <numbers>
 
-#include "device_run.hpp"
+#include "run/device_run.hpp"
 #include "robot/arcos_client.hpp"
 #include "robot/behaviours.hpp"
 #include "robot/position_fix.hpp"
-#include "run_options.hpp"
-#include "sim_process.hpp"
+#include "run/run_options.hpp"
+#include "run/sim_process.hpp"
 
 namespace wmaze {
 namespace {

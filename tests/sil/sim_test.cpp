@@ -20,13 +20,13 @@
 #include <numbers>
 #include <thread>
 
-#include "device_run.hpp"
+#include "run/device_run.hpp"
 #include "io/sim_camera.hpp"
 #include "robot/arcos_client.hpp"
 #include "robot/ir_client.hpp"
-#include "run_options.hpp"
+#include "run/run_options.hpp"
 #include "process_state.hpp"
-#include "sim_process.hpp"
+#include "run/sim_process.hpp"
 #include "wmaze/protocol/commands.hpp"
 #include "wmaze/protocol/config_packet.hpp"
 #include "wmaze/protocol/server_packets.hpp"

@@ -14,13 +14,13 @@
 #include <cstdio>
 #include <thread>
 
-#include "device_run.hpp"
+#include "run/device_run.hpp"
 #include "io/serial_port.hpp"
 #include "robot/arcos_client.hpp"
-#include "run_options.hpp"
+#include "run/run_options.hpp"
 #include "sim/devices/tcp_read_probe.hpp"
 #include "free_port.hpp"
-#include "sim_process.hpp"
+#include "run/sim_process.hpp"
 
 namespace wmaze {
 namespace {

@@ -15,17 +15,17 @@
 
 #include <asio/io_context.hpp>
 
-#include "camera_perception.hpp"
-#include "device_run.hpp"
+#include "run/camera_perception.hpp"
+#include "run/device_run.hpp"
 #include "io/serial_port.hpp"
 #include "io/sim_camera.hpp"
 #include "io/sim_socket_camera.hpp"
-#include "run_options.hpp"
-#include "sim_process.hpp"
+#include "run/run_options.hpp"
+#include "run/sim_process.hpp"
 #include "sim/world/render.hpp"
 #include "sim/world/rng.hpp"
 #include "vision/compare.hpp"
-#include "vision_app.hpp"
+#include "run/vision_app.hpp"
 #include "vision_test_util.hpp"
 
 namespace wmaze {

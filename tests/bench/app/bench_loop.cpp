@@ -13,7 +13,7 @@
 #include "learn/som.hpp"
 #include "learn/wmtk_critic.hpp"
 #include "sim/world/world.hpp"
-#include "sim_robot.hpp"
+#include "run/sim_robot.hpp"
 
 namespace {
 

@@ -80,16 +80,20 @@ std::string vector_text(const Eigen::VectorXf& v) {
   return s.str();
 }
 
-// Frames from --camera sources: one line per frame set with the panels per camera and the perceptual vector.
-int run_cameras(const VisionOptions& o) {
-  if (!o.images.empty()) throw VisionInputError("give IMAGE files or --camera sources, not both");
-  if (o.frames < 1) throw VisionInputError("--frames: must be at least 1");
-  if (o.calibrations.size() > 1 && o.calibrations.size() != o.cameras.size()) {
-    throw VisionInputError("--calibration: give one file for all cameras or one per --camera (" + std::to_string(o.cameras.size()) + ")");
-  }
+// The --camera sources opened, each with the pipeline of its lens.
+struct CameraRig {
+  vision::VisionConfig config;
+  std::vector<std::unique_ptr<io::CameraSource>> sources;
+  std::vector<std::unique_ptr<vision::PanelPipeline>> pipelines;
   std::map<std::string, std::shared_ptr<io::SimImageLink>> links;  // sim:PATH, one connection per simulator
-  std::map<std::string, int> link_cameras;
-  // Without --config, the rendered scenario's shipped config (scenarios/vision/NAME.toml), else the lab's.
+  std::map<std::string, int> link_cameras;                         // cameras taken from each so far
+  std::shared_ptr<world::Renderer> renderer;                       // for sim:local, shared by its cameras
+  int local_cameras = 0;
+};
+
+// Without --config, the rendered scenario's shipped config (scenarios/vision/NAME.toml), else the lab's; the first
+// sim:PATH is connected here to ask its scenario.
+vision::VisionConfig rig_config(const VisionOptions& o, CameraRig& rig) {
   std::string rendered_scenario = "lab";
   for (const std::string& c : o.cameras) {
     if (c == "sim:local") {
@@ -99,15 +103,34 @@ int run_cameras(const VisionOptions& o) {
     if (c.rfind("sim:", 0) == 0 && c.size() > 4) {
       auto link = std::make_shared<io::SimImageLink>(c);
       rendered_scenario = link->scenario();
-      links[c.substr(4)] = std::move(link);
+      rig.links[c.substr(4)] = std::move(link);
       break;
     }
   }
-  const vision::VisionConfig config = o.config.empty() ? vision_config_for("", rendered_scenario) : config_for(o.config);
-  std::vector<std::unique_ptr<io::CameraSource>> sources;
-  std::vector<std::unique_ptr<vision::PanelPipeline>> pipelines;
-  std::shared_ptr<world::Renderer> renderer;  // for sim:local, shared by its cameras
-  int sim_cameras = 0;
+  return o.config.empty() ? vision_config_for("", rendered_scenario) : config_for(o.config);
+}
+
+// A rendered camera of --scenario at --pose (sim:local): the next of the renderer's cameras.
+std::unique_ptr<io::CameraSource> local_camera(const VisionOptions& o, CameraRig& rig,
+                                               std::optional<vision::CameraCalibration>& cal) {
+  if (!rig.renderer) rig.renderer = std::make_shared<world::Renderer>(world::load_scenario(scenario_file(o.scenario)));
+  const int cam = rig.local_cameras++;
+  if (cam >= rig.renderer->camera_count()) {
+    throw VisionInputError("--camera sim:local: the scenario has only " + std::to_string(rig.renderer->camera_count()) + " camera(s)");
+  }
+  const world::Pose pose = parse_pose(o.pose);
+  auto rng = std::make_shared<world::Rng>(o.seed + static_cast<std::uint64_t>(cam));
+  if (!cal) cal = calibration_of(rig.renderer->lens(cam));
+  return std::make_unique<io::FunctionCamera>(
+      "rendered camera " + std::to_string(cam) + " of " + o.scenario, [renderer = rig.renderer, rng, pose, cam](cv::Mat& out) {
+        renderer->render(pose, cam, world::draw_lighting(renderer->params(), *rng), *rng, out);
+        return true;
+      });
+}
+
+CameraRig open_rig(const VisionOptions& o) {
+  CameraRig rig;
+  rig.config = rig_config(o, rig);
   for (std::size_t i = 0; i < o.cameras.size(); ++i) {
     io::CameraSpec spec;
     try {
@@ -118,58 +141,65 @@ int run_cameras(const VisionOptions& o) {
     std::optional<vision::CameraCalibration> cal;
     if (!o.calibrations.empty()) cal = vision::load_calibration(o.calibrations.size() == 1 ? o.calibrations[0] : o.calibrations[i]);
     if (std::unique_ptr<io::CameraSource> camera = io::open_camera(spec)) {
-      sources.push_back(std::move(camera));
+      rig.sources.push_back(std::move(camera));
     } else if (spec.argument != "local") {
       // wmaze-sim's socket: each --camera sim:PATH takes the next camera of that simulator.
-      auto& link = links[spec.argument];
+      auto& link = rig.links[spec.argument];
       if (!link) link = std::make_shared<io::SimImageLink>(o.cameras[i]);
-      const int cam = link_cameras[spec.argument]++;
-      sources.push_back(std::make_unique<io::SimSocketCamera>(link, cam));
+      const int cam = rig.link_cameras[spec.argument]++;
+      rig.sources.push_back(std::make_unique<io::SimSocketCamera>(link, cam));
       if (!cal) cal = calibration_of(link->cameras()[static_cast<std::size_t>(cam)]);
     } else {
-      if (!renderer) {
-        world::Scenario scenario = world::load_scenario(scenario_file(o.scenario));
-        renderer = std::make_shared<world::Renderer>(scenario);
-      }
-      const int cam = sim_cameras++;
-      if (cam >= renderer->camera_count()) throw VisionInputError("--camera sim:local: the scenario has only " + std::to_string(renderer->camera_count()) + " camera(s)");
-      const world::Pose pose = parse_pose(o.pose);
-      auto rng = std::make_shared<world::Rng>(o.seed + static_cast<std::uint64_t>(cam));
-      sources.push_back(std::make_unique<io::FunctionCamera>(
-          "rendered camera " + std::to_string(cam) + " of " + o.scenario, [renderer, rng, pose, cam](cv::Mat& out) {
-            renderer->render(pose, cam, world::draw_lighting(renderer->params(), *rng), *rng, out);
-            return true;
-          }));
-      if (!cal) cal = calibration_of(renderer->lens(cam));
+      rig.sources.push_back(local_camera(o, rig, cal));
     }
     if (!cal) throw VisionInputError("--camera " + o.cameras[i] + ": give --calibration FILE for it (wmaze vision calibrate makes one)");
-    pipelines.push_back(std::make_unique<vision::PanelPipeline>(config, *cal));
+    rig.pipelines.push_back(std::make_unique<vision::PanelPipeline>(rig.config, *cal));
   }
-  const io::StopSignal stop;
+  return rig;
+}
+
+// Grabs one frame from every camera and finds its panels (writing the overlays when asked); false when a source
+// has no more frames.
+bool detect_frame_set(const VisionOptions& o, CameraRig& rig, int f, std::vector<std::vector<vision::PanelDetection>>& all) {
   cv::Mat frame;
+  all.clear();
+  for (std::size_t i = 0; i < rig.sources.size(); ++i) {
+    if (!rig.sources[i]->grab(frame)) {
+      std::cout << rig.sources[i]->describe() << ": no more frames after " << f << '\n';
+      return false;
+    }
+    const cv::Size want = rig.pipelines[i]->image_size();
+    if (frame.size() != want) {
+      throw VisionInputError(rig.sources[i]->describe() + ": frames are " + std::to_string(frame.cols) + " x " +
+                             std::to_string(frame.rows) + " but its calibration is for " + std::to_string(want.width) +
+                             " x " + std::to_string(want.height));
+    }
+    all.push_back(rig.pipelines[i]->detect(frame));
+    if (!o.overlay_dir.empty()) {
+      fs::create_directories(o.overlay_dir);
+      const fs::path p = fs::path(o.overlay_dir) / ("frame" + std::to_string(f) + "_cam" + std::to_string(i) + "_overlay.png");
+      cv::imwrite(p.string(), vision::draw_overlay(*rig.pipelines[i], frame, all.back()));
+    }
+  }
+  return true;
+}
+
+// Frames from --camera sources: one line per frame set with the panels per camera and the perceptual vector.
+int run_cameras(const VisionOptions& o) {
+  if (!o.images.empty()) throw VisionInputError("give IMAGE files or --camera sources, not both");
+  if (o.frames < 1) throw VisionInputError("--frames: must be at least 1");
+  if (o.calibrations.size() > 1 && o.calibrations.size() != o.cameras.size()) {
+    throw VisionInputError("--calibration: give one file for all cameras or one per --camera (" + std::to_string(o.cameras.size()) + ")");
+  }
+  CameraRig rig = open_rig(o);
+  const io::StopSignal stop;
   ProgressBar bar("  vision", "frames");
+  std::vector<std::vector<vision::PanelDetection>> all;
   for (int f = 0; f < o.frames && !stop.requested(); ++f) {
     bar.update(f, o.frames);
-    std::vector<std::vector<vision::PanelDetection>> all;
-    for (std::size_t i = 0; i < sources.size(); ++i) {
-      if (!sources[i]->grab(frame)) {
-        std::cout << sources[i]->describe() << ": no more frames after " << f << '\n';
-        return 0;
-      }
-      if (frame.size() != pipelines[i]->image_size()) {
-        throw VisionInputError(sources[i]->describe() + ": frames are " + std::to_string(frame.cols) + " x " + std::to_string(frame.rows) +
-                               " but its calibration is for " + std::to_string(pipelines[i]->image_size().width) + " x " +
-                               std::to_string(pipelines[i]->image_size().height));
-      }
-      all.push_back(pipelines[i]->detect(frame));
-      if (!o.overlay_dir.empty()) {
-        fs::create_directories(o.overlay_dir);
-        const fs::path p = fs::path(o.overlay_dir) / ("frame" + std::to_string(f) + "_cam" + std::to_string(i) + "_overlay.png");
-        cv::imwrite(p.string(), vision::draw_overlay(*pipelines[i], frame, all.back()));
-      }
-    }
+    if (!detect_frame_set(o, rig, f, all)) return 0;
     Eigen::VectorXf v;
-    vision::perceptual_vector(config, all, v);
+    vision::perceptual_vector(rig.config, all, v);
     std::cout << "frame " << f << ':';
     for (std::size_t i = 0; i < all.size(); ++i) std::cout << "  cam" << i << ' ' << all[i].size() << " panel(s)";
     std::cout << "\n   vector: " << vector_text(v) << '\n';
@@ -190,6 +220,187 @@ int run_list_cameras() {
   return 0;
 }
 
+// One image, read and checked before anything is written: the frame and its lens.
+struct ImageInput {
+  std::string path;
+  cv::Mat frame;
+  vision::CameraCalibration calibration;
+  std::string calibration_name;
+};
+
+// What the pipeline found in one image, against the truth when there is one.
+struct ImageResult {
+  const ImageInput* input = nullptr;
+  std::vector<vision::PanelDetection> found;
+  std::vector<vision::ReferencePanel> reference;  // the truth's panels of this image (empty: none)
+  std::vector<int> match;                         // per reference panel, the detection it matched (-1: missed)
+  Eigen::VectorXf vector;
+  std::string overlay;  // the overlay PNG written, or empty
+};
+
+struct VisionResult {
+  std::vector<ImageResult> images;
+  Eigen::VectorXf combined;                   // the perceptual vector of all images, in the order given
+  std::optional<Eigen::VectorXf> truth_vector;  // the truth's, when it has one of the same size
+};
+
+nlohmann::json read_truth(const std::string& file) {
+  if (file.empty()) return nullptr;
+  std::ifstream in(file);
+  if (!in) throw VisionInputError("--truth: cannot read " + file);
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    throw VisionInputError("--truth: " + file + ": not JSON: " + e.what());
+  }
+}
+
+// The calibration of image i: --calibration, the .yml beside it, or --fov's ideal lens.
+void calibrate_input(const VisionOptions& o, std::size_t i, ImageInput& in) {
+  std::string cal;
+  if (!o.calibrations.empty()) {
+    cal = o.calibrations.size() == 1 ? o.calibrations[0] : o.calibrations[i];
+  } else if (fs::path side = fs::path(in.path).replace_extension(".yml"); fs::exists(side)) {
+    cal = side.string();
+  }
+  if (!cal.empty()) {
+    in.calibration = vision::load_calibration(cal);
+    in.calibration_name = cal;
+  } else if (o.fov_deg > 0.0) {
+    in.calibration = vision::ideal_calibration(in.frame.size(), o.fov_deg);
+    in.calibration_name = "ideal " + fixed(o.fov_deg, 0) + " deg pinhole";
+  } else {
+    throw VisionInputError(in.path + ": no calibration (no " + fs::path(in.path).replace_extension(".yml").string() +
+                           "): give --calibration FILE (wmaze vision calibrate makes one) or --fov DEG for an ideal lens");
+  }
+  if (in.calibration.image_size != in.frame.size()) {
+    throw VisionInputError(in.path + ": " + std::to_string(in.frame.cols) + " x " + std::to_string(in.frame.rows) +
+                           " but its calibration " + in.calibration_name + " is for " +
+                           std::to_string(in.calibration.image_size.width) + " x " +
+                           std::to_string(in.calibration.image_size.height));
+  }
+}
+
+std::vector<ImageInput> read_inputs(const VisionOptions& o) {
+  std::vector<ImageInput> inputs(o.images.size());
+  for (std::size_t i = 0; i < o.images.size(); ++i) {
+    inputs[i].path = o.images[i];
+    inputs[i].frame = io::read_image(o.images[i]);
+    calibrate_input(o, i, inputs[i]);
+  }
+  return inputs;
+}
+
+ImageResult analyse_image(const VisionOptions& o, const vision::VisionConfig& config, const ImageInput& in,
+                          const nlohmann::json& truth) {
+  ImageResult r;
+  r.input = &in;
+  vision::PanelPipeline pipeline(config, in.calibration);
+  r.found = pipeline.detect(in.frame);
+  if (!truth.is_null()) {
+    const std::string name = fs::path(in.path).filename().string();
+    for (const auto& cam : truth.at("cameras")) {
+      if (cam.at("image").get<std::string>() == name) r.reference = reference_from_json(cam.at("panels"));
+    }
+  }
+  r.match = vision::match_to_reference(r.found, r.reference);
+  if (!o.no_overlay) {
+    fs::path dir = o.overlay_dir.empty() ? fs::path(in.path).parent_path() : fs::path(o.overlay_dir);
+    if (!dir.empty()) fs::create_directories(dir);
+    r.overlay = (dir / (fs::path(in.path).stem().string() + "_overlay.png")).string();
+    if (!cv::imwrite(r.overlay, vision::draw_overlay(pipeline, in.frame, r.found, r.reference))) {
+      throw VisionInputError("cannot write " + r.overlay);
+    }
+  }
+  vision::perceptual_vector(config, {r.found}, r.vector);
+  return r;
+}
+
+VisionResult analyse(const VisionOptions& o, const vision::VisionConfig& config, const std::vector<ImageInput>& inputs,
+                     const nlohmann::json& truth) {
+  VisionResult v;
+  std::vector<std::vector<vision::PanelDetection>> all;
+  for (const ImageInput& in : inputs) {
+    v.images.push_back(analyse_image(o, config, in, truth));
+    all.push_back(v.images.back().found);
+  }
+  vision::perceptual_vector(config, all, v.combined);
+  if (!truth.is_null() && truth.contains("perceptual_vector") && inputs.size() == truth.at("cameras").size()) {
+    const auto tv = truth.at("perceptual_vector").get<std::vector<float>>();
+    Eigen::VectorXf t = Eigen::Map<const Eigen::VectorXf>(tv.data(), static_cast<Eigen::Index>(tv.size()));
+    if (t.size() == v.combined.size()) v.truth_vector = std::move(t);
+  }
+  return v;
+}
+
+std::vector<float> floats(const Eigen::VectorXf& v) { return {v.data(), v.data() + v.size()}; }
+
+nlohmann::json vision_json(const VisionResult& v) {
+  nlohmann::json images = nlohmann::json::array();
+  for (const ImageResult& r : v.images) {
+    nlohmann::json panels = nlohmann::json::array();
+    for (const auto& d : r.found) {
+      panels.push_back({{"colour", std::string(vision::colour_name(d.colour))}, {"left_px", d.left_px}, {"right_px", d.right_px},
+                        {"top_px", d.top_px}, {"above_horizon_px", d.above_horizon_px}, {"height_px", d.height_px}});
+    }
+    images.push_back({{"image", r.input->path}, {"calibration", r.input->calibration_name}, {"panels", panels},
+                      {"perceptual_vector", floats(r.vector)}, {"overlay", r.overlay}});
+  }
+  nlohmann::json j{{"images", images}, {"perceptual_vector", floats(v.combined)}};
+  if (v.truth_vector) j["truth_vector"] = floats(*v.truth_vector);
+  return j;
+}
+
+std::string panel_row(const vision::PanelDetection& d) {
+  std::ostringstream s;
+  s << "   " << std::left << std::setw(7) << vision::colour_name(d.colour) << std::right << std::setw(6) << d.left_px
+    << std::setw(6) << d.right_px << std::setw(5) << d.top_px << std::setw(7) << d.height_px;
+  return s.str();
+}
+
+// One image's table: each truth panel with the detection it matched, then the detections the truth does not have.
+void print_image(const ImageResult& r) {
+  const ImageInput& in = *r.input;
+  std::cout << in.path << " (" << in.frame.cols << " x " << in.frame.rows << ", calibration " << in.calibration_name
+            << "): " << r.found.size() << " panel(s)\n";
+  std::cout << "   colour   left right  top height";
+  if (!r.reference.empty()) std::cout << " | truth: left  right   top height  error";
+  std::cout << '\n';
+  std::vector<bool> matched(r.found.size(), false);
+  for (std::size_t k = 0; k < r.reference.size(); ++k) {
+    const vision::ReferencePanel& ref = r.reference[k];
+    const int d = r.match[k];
+    if (d >= 0) {
+      matched[static_cast<std::size_t>(d)] = true;
+      std::cout << panel_row(r.found[static_cast<std::size_t>(d)]);
+    } else {
+      std::cout << "   " << std::left << std::setw(7) << vision::colour_name(ref.colour) << std::right << std::setw(24) << "(missed)";
+    }
+    const double h = ref.bottom_px - ref.top_px;
+    std::cout << " | " << std::setw(12) << fixed(ref.left_px) << std::setw(7) << fixed(ref.right_px) << std::setw(6)
+              << fixed(ref.top_px, 0) << std::setw(7) << fixed(h, 0);
+    if (d >= 0) std::cout << std::setw(7) << std::showpos << r.found[static_cast<std::size_t>(d)].height_px - h << std::noshowpos;
+    std::cout << '\n';
+  }
+  for (std::size_t d = 0; d < r.found.size(); ++d) {
+    if (matched[d]) continue;
+    std::cout << panel_row(r.found[d]) << (r.reference.empty() ? "" : " | (no such panel in the truth)") << '\n';
+  }
+  std::cout << "   vector: " << vector_text(r.vector) << '\n';
+  if (!r.overlay.empty()) std::cout << "   overlay: " << r.overlay << '\n';
+}
+
+void print_vision(const VisionResult& v) {
+  for (const ImageResult& r : v.images) print_image(r);
+  if (v.images.size() <= 1) return;
+  std::cout << "perceptual vector (" << v.combined.size() << "-D, cameras in the order given):\n   " << vector_text(v.combined) << '\n';
+  if (v.truth_vector) {
+    std::cout << "ground truth (blob finder, no noise):\n   " << vector_text(*v.truth_vector) << '\n';
+    std::cout << "largest bin difference: " << (v.combined - *v.truth_vector).cwiseAbs().maxCoeff() << " px\n";
+  }
+}
+
+// Image files: read and check them all, find the panels, then print the tables or the JSON.
 int run_vision(const VisionOptions& o) {
   if (!o.cameras.empty()) return run_cameras(o);
   if (o.images.empty()) throw VisionInputError("give at least one IMAGE or --camera SOURCE (or a subcommand: calibrate, cameras)");
@@ -197,132 +408,13 @@ int run_vision(const VisionOptions& o) {
     throw VisionInputError("--calibration: give one file for all images or one per image (" + std::to_string(o.images.size()) + ")");
   }
   const vision::VisionConfig config = config_for(o.config);
-  nlohmann::json truth;
-  if (!o.truth.empty()) {
-    std::ifstream in(o.truth);
-    if (!in) throw VisionInputError("--truth: cannot read " + o.truth);
-    try {
-      truth = nlohmann::json::parse(in);
-    } catch (const nlohmann::json::exception& e) {
-      throw VisionInputError("--truth: " + o.truth + ": not JSON: " + e.what());
-    }
-  }
-  // Read everything first: bad input stops the run before any output is written.
-  std::vector<cv::Mat> frames;
-  std::vector<vision::CameraCalibration> cals;
-  std::vector<std::string> cal_names;
-  for (std::size_t i = 0; i < o.images.size(); ++i) {
-    frames.push_back(io::read_image(o.images[i]));
-    std::string cal;
-    if (!o.calibrations.empty()) {
-      cal = o.calibrations.size() == 1 ? o.calibrations[0] : o.calibrations[i];
-    } else if (fs::path side = fs::path(o.images[i]).replace_extension(".yml"); fs::exists(side)) {
-      cal = side.string();
-    }
-    if (!cal.empty()) {
-      cals.push_back(vision::load_calibration(cal));
-      cal_names.push_back(cal);
-    } else if (o.fov_deg > 0.0) {
-      cals.push_back(vision::ideal_calibration(frames.back().size(), o.fov_deg));
-      cal_names.push_back("ideal " + fixed(o.fov_deg, 0) + " deg pinhole");
-    } else {
-      throw VisionInputError(o.images[i] + ": no calibration (no " + fs::path(o.images[i]).replace_extension(".yml").string() +
-                             "): give --calibration FILE (wmaze vision calibrate makes one) or --fov DEG for an ideal lens");
-    }
-    if (cals.back().image_size != frames.back().size()) {
-      throw VisionInputError(o.images[i] + ": " + std::to_string(frames.back().cols) + " x " + std::to_string(frames.back().rows) +
-                             " but its calibration " + cal_names.back() + " is for " + std::to_string(cals.back().image_size.width) +
-                             " x " + std::to_string(cals.back().image_size.height));
-    }
-  }
-  nlohmann::json out_json = nlohmann::json::array();
-  std::vector<std::vector<vision::PanelDetection>> all;
-  Eigen::VectorXf truth_vector;
-  bool have_truth_vector = false;
-  for (std::size_t i = 0; i < frames.size(); ++i) {
-    vision::PanelPipeline pipeline(config, cals[i]);
-    const std::vector<vision::PanelDetection> found = pipeline.detect(frames[i]);
-    all.push_back(found);
-    std::vector<vision::ReferencePanel> reference;
-    if (!truth.is_null()) {
-      const std::string name = fs::path(o.images[i]).filename().string();
-      for (const auto& cam : truth.at("cameras")) {
-        if (cam.at("image").get<std::string>() == name) reference = reference_from_json(cam.at("panels"));
-      }
-    }
-    const std::vector<int> match = vision::match_to_reference(found, reference);
-    std::string overlay_path;
-    if (!o.no_overlay) {
-      fs::path dir = o.overlay_dir.empty() ? fs::path(o.images[i]).parent_path() : fs::path(o.overlay_dir);
-      if (!dir.empty()) fs::create_directories(dir);
-      overlay_path = (dir / (fs::path(o.images[i]).stem().string() + "_overlay.png")).string();
-      if (!cv::imwrite(overlay_path, vision::draw_overlay(pipeline, frames[i], found, reference))) {
-        throw VisionInputError("cannot write " + overlay_path);
-      }
-    }
-    Eigen::VectorXf v;
-    vision::perceptual_vector(config, {found}, v);
-    if (o.json) {
-      nlohmann::json panels = nlohmann::json::array();
-      for (const auto& d : found) {
-        panels.push_back({{"colour", std::string(vision::colour_name(d.colour))}, {"left_px", d.left_px}, {"right_px", d.right_px},
-                          {"top_px", d.top_px}, {"above_horizon_px", d.above_horizon_px}, {"height_px", d.height_px}});
-      }
-      out_json.push_back({{"image", o.images[i]}, {"calibration", cal_names[i]}, {"panels", panels},
-                          {"perceptual_vector", std::vector<float>(v.data(), v.data() + v.size())}, {"overlay", overlay_path}});
-      continue;
-    }
-    std::cout << o.images[i] << " (" << frames[i].cols << " x " << frames[i].rows << ", calibration " << cal_names[i] << "): "
-              << found.size() << " panel(s)\n";
-    std::cout << "   colour   left right  top height";
-    if (!reference.empty()) std::cout << " | truth: left  right   top height  error";
-    std::cout << '\n';
-    std::vector<bool> matched(found.size(), false);
-    auto row = [](const vision::PanelDetection& d) {
-      std::ostringstream s;
-      s << "   " << std::left << std::setw(7) << vision::colour_name(d.colour) << std::right << std::setw(6) << d.left_px
-        << std::setw(6) << d.right_px << std::setw(5) << d.top_px << std::setw(7) << d.height_px;
-      return s.str();
-    };
-    for (std::size_t r = 0; r < reference.size(); ++r) {
-      const vision::ReferencePanel& ref = reference[r];
-      const int d = match[r];
-      if (d >= 0) {
-        matched[static_cast<std::size_t>(d)] = true;
-        std::cout << row(found[static_cast<std::size_t>(d)]);
-      } else {
-        std::cout << "   " << std::left << std::setw(7) << vision::colour_name(ref.colour) << std::right << std::setw(24) << "(missed)";
-      }
-      const double h = ref.bottom_px - ref.top_px;
-      std::cout << " | " << std::setw(12) << fixed(ref.left_px) << std::setw(7) << fixed(ref.right_px) << std::setw(6)
-                << fixed(ref.top_px, 0) << std::setw(7) << fixed(h, 0);
-      if (d >= 0) std::cout << std::setw(7) << std::showpos << found[static_cast<std::size_t>(d)].height_px - h << std::noshowpos;
-      std::cout << '\n';
-    }
-    for (std::size_t d = 0; d < found.size(); ++d) {
-      if (matched[d]) continue;
-      std::cout << row(found[d]) << (reference.empty() ? "" : " | (no such panel in the truth)") << '\n';
-    }
-    std::cout << "   vector: " << vector_text(v) << '\n';
-    if (!overlay_path.empty()) std::cout << "   overlay: " << overlay_path << '\n';
-  }
-  Eigen::VectorXf combined;
-  vision::perceptual_vector(config, all, combined);
-  if (!truth.is_null() && truth.contains("perceptual_vector") && frames.size() == truth.at("cameras").size()) {
-    const auto tv = truth.at("perceptual_vector").get<std::vector<float>>();
-    truth_vector = Eigen::Map<const Eigen::VectorXf>(tv.data(), static_cast<Eigen::Index>(tv.size()));
-    have_truth_vector = truth_vector.size() == combined.size();
-  }
+  const nlohmann::json truth = read_truth(o.truth);
+  const std::vector<ImageInput> inputs = read_inputs(o);  // bad input stops the run before any output is written
+  const VisionResult result = analyse(o, config, inputs, truth);
   if (o.json) {
-    nlohmann::json j{{"images", out_json}, {"perceptual_vector", std::vector<float>(combined.data(), combined.data() + combined.size())}};
-    if (have_truth_vector) j["truth_vector"] = std::vector<float>(truth_vector.data(), truth_vector.data() + truth_vector.size());
-    std::cout << j.dump(2) << '\n';
-  } else if (frames.size() > 1) {
-    std::cout << "perceptual vector (" << combined.size() << "-D, cameras in the order given):\n   " << vector_text(combined) << '\n';
-    if (have_truth_vector) {
-      std::cout << "ground truth (blob finder, no noise):\n   " << vector_text(truth_vector) << '\n';
-      std::cout << "largest bin difference: " << (combined - truth_vector).cwiseAbs().maxCoeff() << " px\n";
-    }
+    std::cout << vision_json(result).dump(2) << '\n';
+  } else {
+    print_vision(result);
   }
   return 0;
 }

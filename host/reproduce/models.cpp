@@ -222,81 +222,61 @@ RunOptions compare_options(const RunOptions& base, const CompareModel& m) {
 
 std::string rec_text(int e) { return e < 0 ? std::string("never") : std::to_string(e); }
 
-nlohmann::json models_compare(int trials, const RunOptions& base, const LoadedScenario& scenario,
-                              const std::filesystem::path& folder) {
-  const int stationary_trials = trials > 0 ? trials : 10;
-  const int moving_trials = trials > 0 ? trials : 10;
-  const std::vector<GoalSchedule> schedules = {goal_schedule("two-moves"), goal_schedule("move-and-back")};
-  std::printf("models-compare: every learner on the thesis' tasks (%s): stationary (%d trials x 100 training + 100 "
-              "evaluation episodes, balanced starts) and the moving-platform schedules (%d trials x 3 x 400 episodes, "
-              "fixed start order). The place-cell learners read the simulator's pose (the thesis' place-cell variant "
-              "does the same).\n",
-              scenario.path.string().c_str(), stationary_trials, moving_trials);
-  std::string table =
-      "| learner | after training (evaluation) | two-moves: recovery 1, 2 | two-moves: plateau 3 | move-and-back: recovery 1, 2 | move-and-back: plateau 3 |\n"
-      "|---|---|---|---|---|---|\n";
-  nlohmann::json rows = nlohmann::json::array();
-  std::ofstream curves_csv;
-  std::filesystem::create_directories(folder);
-  std::vector<std::vector<double>> curves;  // per (model, schedule): trial-mean moves per episode, smoothed
-  for (const CompareModel& m : kCompareModels) {
-    RunOptions o = compare_options(base, m);
-    o.trials = stationary_trials;
-    o.training = 100;
-    o.evaluation = 100;
-    o.untrained = false;
-    const Prepared p = prepare(o, scenario);
-    experiment::ExperimentConfig cfg = make_config(o, p);
-    cfg.learner.nonstationary = forgetting_params(m.forgetting);
-    const world::Scenario& s = scenario.scenario;
-    const std::uint64_t seed = o.seed;
-    const experiment::RobotFactory factory = [&s, seed](int trial) -> std::unique_ptr<experiment::Robot> {
-      return std::make_unique<SimRobot>(
-          s, learn::split_seed(seed, static_cast<std::uint64_t>(trial), learn::Stream::sensor_noise));
-    };
-    ProgressBar bar("  " + m.slug + " stationary");
-    const experiment::ExperimentResult r = experiment::run_experiment(
-        cfg, factory, p.state_function(), [&](const experiment::Progress& pr) { bar.update(pr.episodes_done, pr.episodes_total); });
-    bar.finish();
-    experiment::write_run_folder(folder / m.slug / "stationary", cfg, r, run_extra(o, p));
-    const experiment::PhaseSummary eval = *experiment::summarise(r, experiment::Phase::evaluation);
+// One learner on the stationary task (balanced starts, 100 training + 100 evaluation episodes), into
+// folder/<slug>/stationary; its evaluation summary.
+experiment::PhaseSummary compare_stationary(const CompareModel& m, const RunOptions& base, const LoadedScenario& scenario,
+                                            const std::filesystem::path& folder, int trials) {
+  RunOptions o = compare_options(base, m);
+  o.trials = trials;
+  o.training = 100;
+  o.evaluation = 100;
+  o.untrained = false;
+  const Prepared p = prepare(o, scenario);
+  experiment::ExperimentConfig cfg = make_config(o, p);
+  cfg.learner.nonstationary = forgetting_params(m.forgetting);
+  const world::Scenario& s = scenario.scenario;
+  const std::uint64_t seed = o.seed;
+  const experiment::RobotFactory factory = [&s, seed](int trial) -> std::unique_ptr<experiment::Robot> {
+    return std::make_unique<SimRobot>(
+        s, learn::split_seed(seed, static_cast<std::uint64_t>(trial), learn::Stream::sensor_noise));
+  };
+  ProgressBar bar("  " + m.slug + " stationary");
+  const experiment::ExperimentResult r = experiment::run_experiment(
+      cfg, factory, p.state_function(), [&](const experiment::Progress& pr) { bar.update(pr.episodes_done, pr.episodes_total); });
+  bar.finish();
+  experiment::write_run_folder(folder / m.slug / "stationary", cfg, r, run_extra(o, p));
+  return *experiment::summarise(r, experiment::Phase::evaluation);
+}
 
-    NsRunner ns(compare_options(base, m), scenario);
-    std::string row = "| " + m.label + " | " + moves_with_ci(eval) + " |";
-    nlohmann::json sched_json = nlohmann::json::array();
-    std::printf("  %-26s after training %s\n", m.label.c_str(), moves_with_ci(eval).c_str());
-    for (const GoalSchedule& sc : schedules) {
-      NsSpec spec;
-      spec.slug = m.slug + "-" + sc.slug;
-      spec.label = m.label + ", " + sc.slug;
-      spec.phases = sc.phases;
-      spec.trials = moving_trials;
-      spec.method = forgetting_params(m.forgetting);
-      const NsResult nr = ns.run(spec);
-      ns.write(folder / m.slug, nr);
-      curves.push_back(moving_average(nr.curve, 20));
-      const int r1 = nr.phases[1].recovery_episodes;
-      const int r2 = nr.phases[2].recovery_episodes;
-      row += " " + rec_text(r1) + ", " + rec_text(r2) + " | " + moves_with_ci(nr.phases[2].last100) + " |";
-      std::printf("  %-26s %-14s recovery after move 1: %-6s after move 2: %-6s plateau 3: %s\n", "", sc.slug.c_str(),
-                  rec_text(r1).c_str(), rec_text(r2).c_str(), moves_with_ci(nr.phases[2].last100).c_str());
-      sched_json.push_back({{"schedule", sc.slug},
-                            {"recovery_episodes", {r1, r2}},
-                            {"plateau_phase3", experiment::to_json(nr.phases[2].last100)},
-                            {"phases_last100",
-                             {experiment::to_json(nr.phases[0].last100), experiment::to_json(nr.phases[1].last100),
-                              experiment::to_json(nr.phases[2].last100)}}});
-    }
-    table += row + "\n";
-    rows.push_back({{"learner", m.slug}, {"label", m.label}, {"evaluation", experiment::to_json(eval)},
-                    {"schedules", sched_json}});
-  }
-  std::printf("\n%s", table.c_str());
-  std::printf("  (recovery: episodes after a move until the trailing %d-episode mean is within 20%% of the same "
-              "learner's from-scratch baseline on that goal; plateau: the last 100 episodes of phase 3, mean [95%% CI] "
-              "over trials with one SOM)\n",
-              kRecoveryWindow);
-  // One learning-curve plot per schedule, every learner on it.
+// One learner on one moving-platform schedule, into folder/<slug>; appends its smoothed curve and its cells of
+// the markdown row, prints its line and returns its JSON.
+nlohmann::json compare_schedule(const CompareModel& m, NsRunner& ns, const GoalSchedule& sc, const std::filesystem::path& folder,
+                                int trials, std::vector<std::vector<double>>& curves, std::string& row) {
+  NsSpec spec;
+  spec.slug = m.slug + "-" + sc.slug;
+  spec.label = m.label + ", " + sc.slug;
+  spec.phases = sc.phases;
+  spec.trials = trials;
+  spec.method = forgetting_params(m.forgetting);
+  const NsResult nr = ns.run(spec);
+  ns.write(folder / m.slug, nr);
+  curves.push_back(moving_average(nr.curve, 20));
+  const int r1 = nr.phases[1].recovery_episodes;
+  const int r2 = nr.phases[2].recovery_episodes;
+  row += " " + rec_text(r1) + ", " + rec_text(r2) + " | " + moves_with_ci(nr.phases[2].last100) + " |";
+  std::printf("  %-26s %-14s recovery after move 1: %-6s after move 2: %-6s plateau 3: %s\n", "", sc.slug.c_str(),
+              rec_text(r1).c_str(), rec_text(r2).c_str(), moves_with_ci(nr.phases[2].last100).c_str());
+  return {{"schedule", sc.slug},
+          {"recovery_episodes", {r1, r2}},
+          {"plateau_phase3", experiment::to_json(nr.phases[2].last100)},
+          {"phases_last100",
+           {experiment::to_json(nr.phases[0].last100), experiment::to_json(nr.phases[1].last100),
+            experiment::to_json(nr.phases[2].last100)}}};
+}
+
+// One learning-curve plot per schedule, every learner on it: curves.csv, models_compare.gp and its PNG.
+void plot_compare(const std::filesystem::path& folder, const std::vector<GoalSchedule>& schedules,
+                  const std::vector<std::vector<double>>& curves) {
   {
     std::ofstream csv(folder / "curves.csv");
     csv << "episode";
@@ -329,6 +309,43 @@ nlohmann::json models_compare(int trials, const RunOptions& base, const LoadedSc
     gp << "unset multiplot\n";
   }
   run_gnuplot(folder, "models_compare.gp");
+}
+
+nlohmann::json models_compare(int trials, const RunOptions& base, const LoadedScenario& scenario,
+                              const std::filesystem::path& folder) {
+  const int stationary_trials = trials > 0 ? trials : 10;
+  const int moving_trials = trials > 0 ? trials : 10;
+  const std::vector<GoalSchedule> schedules = {goal_schedule("two-moves"), goal_schedule("move-and-back")};
+  std::printf("models-compare: every learner on the thesis' tasks (%s): stationary (%d trials x 100 training + 100 "
+              "evaluation episodes, balanced starts) and the moving-platform schedules (%d trials x 3 x 400 episodes, "
+              "fixed start order). The place-cell learners read the simulator's pose (the thesis' place-cell variant "
+              "does the same).\n",
+              scenario.path.string().c_str(), stationary_trials, moving_trials);
+  std::string table =
+      "| learner | after training (evaluation) | two-moves: recovery 1, 2 | two-moves: plateau 3 | move-and-back: recovery 1, 2 | move-and-back: plateau 3 |\n"
+      "|---|---|---|---|---|---|\n";
+  nlohmann::json rows = nlohmann::json::array();
+  std::filesystem::create_directories(folder);
+  std::vector<std::vector<double>> curves;  // per (model, schedule): trial-mean moves per episode, smoothed
+  for (const CompareModel& m : kCompareModels) {
+    const experiment::PhaseSummary eval = compare_stationary(m, base, scenario, folder, stationary_trials);
+    NsRunner ns(compare_options(base, m), scenario);
+    std::string row = "| " + m.label + " | " + moves_with_ci(eval) + " |";
+    nlohmann::json sched_json = nlohmann::json::array();
+    std::printf("  %-26s after training %s\n", m.label.c_str(), moves_with_ci(eval).c_str());
+    for (const GoalSchedule& sc : schedules) {
+      sched_json.push_back(compare_schedule(m, ns, sc, folder, moving_trials, curves, row));
+    }
+    table += row + "\n";
+    rows.push_back({{"learner", m.slug}, {"label", m.label}, {"evaluation", experiment::to_json(eval)},
+                    {"schedules", sched_json}});
+  }
+  std::printf("\n%s", table.c_str());
+  std::printf("  (recovery: episodes after a move until the trailing %d-episode mean is within 20%% of the same "
+              "learner's from-scratch baseline on that goal; plateau: the last 100 episodes of phase 3, mean [95%% CI] "
+              "over trials with one SOM)\n",
+              kRecoveryWindow);
+  plot_compare(folder, schedules, curves);
   std::printf("  plot: %s\n", (folder / "models_compare.png").string().c_str());
   return {{"experiment", "models-compare"}, {"table_markdown", table}, {"learners", rows},
           {"plot", (folder / "models_compare.png").string()}};

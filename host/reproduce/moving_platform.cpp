@@ -298,11 +298,11 @@ struct MlpCell {
   bool critic = false;  // the SOM + WMtk critic on the same task, for reference
 };
 
-nlohmann::json mlp(NsRunner& runner, TrialEngine& engine, const std::filesystem::path& folder, int trials_arg) {
-  const int trials = trials_arg > 0 ? trials_arg : 25;
+// The networks of §4.2.1.5 (the thesis' two, then variants that try to make them learn) and the critic's reference.
+std::vector<MlpCell> mlp_cells(int perception_size) {
   std::vector<MlpCell> cells;
   learn::TdMlpParams a;  // (a) 54 -> 5, raw input, accumulating naive traces, the critic's alpha / lambda / epsilon
-  a.perception_size = runner.prepared().scenario.scenario.perception_size();
+  a.perception_size = perception_size;
   learn::TdMlpParams b = a;
   b.structure = learn::MlpStructure::state_action_input;
   b.hidden = {5};
@@ -337,14 +337,12 @@ nlohmann::json mlp(NsRunner& runner, TrialEngine& engine, const std::filesystem:
   a7.trace = learn::MlpTrace::replacing;
   cells.push_back({"a-scaled-replacing-1000", "(a) inputs / 120, replacing, 1,000 training episodes", a7, 1000});
   cells.push_back({"critic-reference", "reference: 8x8 SOM + WMtk critic, 100 episodes", a, 100, true});
+  return cells;
+}
 
-  std::printf("mlp: TD(lambda) MLP on the raw 54-D perception, %d trials x 100 training episodes (unless said), then 100 "
-              "evaluation episodes (learning and exploration off) and the untrained level; fixed start order\n",
-              trials);
-  std::printf("  %-52s %-22s %-22s %-22s %-9s %s\n", "network", "training 1-20", "training last 20", "evaluation",
-              "untrained", "learned?");
-  // Every network's trials in one stage of the journal, then the table.
-  std::vector<RunOptions> options;
+// Every network's trials in one stage of the journal.
+std::vector<ExperimentCell> mlp_stage(NsRunner& runner, const std::vector<MlpCell>& cells, int trials,
+                                      std::vector<RunOptions>& options) {
   std::vector<ExperimentCell> stage;
   const world::Scenario& s = runner.prepared().scenario.scenario;
   const std::uint64_t seed = runner.options().seed;
@@ -371,33 +369,48 @@ nlohmann::json mlp(NsRunner& runner, TrialEngine& engine, const std::filesystem:
                       {"scenario_crc32", crc32_hex(runner.prepared().scenario.text)}}});
     options.push_back(o);
   }
+  return stage;
+}
+
+// One network's row: written into folder/<slug>, printed, and as JSON.
+nlohmann::json mlp_row(NsRunner& runner, const MlpCell& cell, const RunOptions& o, const experiment::ExperimentConfig& cfg,
+                       const experiment::ExperimentResult& r, const std::filesystem::path& folder) {
+  const auto early = summarise_range(r, 0, 20);
+  const auto late = summarise_range(r, cell.training - 20, 20);
+  const auto eval = *experiment::summarise(r, experiment::Phase::evaluation);
+  const auto untrained = *experiment::summarise(r, experiment::Phase::untrained);
+  nlohmann::json extra = run_extra(o, runner.prepared());
+  extra["experiment"] = {{"slug", cell.slug}, {"label", "mlp " + cell.label}};
+  TrialEngine::write_results(folder / cell.slug, cfg, r, extra);
+  const bool ok = eval.ci95_high < untrained.ci95_low;
+  std::printf("  %-52s %-22s %-22s %-22s %-9.1f %s\n", cell.label.c_str(), ci(early).c_str(), ci(late).c_str(),
+              ci(eval).c_str(), untrained.mean_moves, ok ? "learned" : "no");
+  return {{"cell", cell.slug},
+          {"label", cell.label},
+          {"training_first20", experiment::to_json(early)},
+          {"training_last20", experiment::to_json(late)},
+          {"evaluation", experiment::to_json(eval)},
+          {"untrained", experiment::to_json(untrained)},
+          {"learned", ok}};
+}
+
+nlohmann::json mlp(NsRunner& runner, TrialEngine& engine, const std::filesystem::path& folder, int trials_arg) {
+  const int trials = trials_arg > 0 ? trials_arg : 25;
+  const std::vector<MlpCell> cells = mlp_cells(runner.prepared().scenario.scenario.perception_size());
+  std::printf("mlp: TD(lambda) MLP on the raw 54-D perception, %d trials x 100 training episodes (unless said), then 100 "
+              "evaluation episodes (learning and exploration off) and the untrained level; fixed start order\n",
+              trials);
+  std::printf("  %-52s %-22s %-22s %-22s %-9s %s\n", "network", "training 1-20", "training last 20", "evaluation",
+              "untrained", "learned?");
+  std::vector<RunOptions> options;
+  const std::vector<ExperimentCell> stage = mlp_stage(runner, cells, trials, options);
   const auto results = engine.run_experiments("mlp", stage, "  mlp");
   if (!results) return nullptr;  // a shard: its trials are in the journal
   nlohmann::json out = nlohmann::json::array();
   int learned = 0;
   for (std::size_t i = 0; i < cells.size(); ++i) {
-    const MlpCell& cell = cells[i];
-    const RunOptions& o = options[i];
-    const experiment::ExperimentConfig& cfg = stage[i].config;
-    const experiment::ExperimentResult& r = (*results)[i];
-    const auto early = summarise_range(r, 0, 20);
-    const auto late = summarise_range(r, cell.training - 20, 20);
-    const auto eval = *experiment::summarise(r, experiment::Phase::evaluation);
-    const auto untrained = *experiment::summarise(r, experiment::Phase::untrained);
-    nlohmann::json extra = run_extra(o, runner.prepared());
-    extra["experiment"] = {{"slug", cell.slug}, {"label", "mlp " + cell.label}};
-    TrialEngine::write_results(folder / cell.slug, cfg, r, extra);
-    const bool ok = eval.ci95_high < untrained.ci95_low;
-    learned += ok && !cell.critic ? 1 : 0;
-    std::printf("  %-52s %-22s %-22s %-22s %-9.1f %s\n", cell.label.c_str(), ci(early).c_str(), ci(late).c_str(),
-                ci(eval).c_str(), untrained.mean_moves, ok ? "learned" : "no");
-    out.push_back({{"cell", cell.slug},
-                   {"label", cell.label},
-                   {"training_first20", experiment::to_json(early)},
-                   {"training_last20", experiment::to_json(late)},
-                   {"evaluation", experiment::to_json(eval)},
-                   {"untrained", experiment::to_json(untrained)},
-                   {"learned", ok}});
+    out.push_back(mlp_row(runner, cells[i], options[i], stage[i].config, (*results)[i], folder));
+    learned += out.back()["learned"].get<bool>() && !cells[i].critic ? 1 : 0;
   }
   std::printf("  (\"learned\": evaluation CI entirely below the untrained level's)\n");
   const bool thesis_cells_failed = !out[0]["learned"].get<bool>() && !out[1]["learned"].get<bool>();

@@ -166,42 +166,25 @@ class RobotRef final : public experiment::Robot {
   const std::function<void()>* after_act_;
 };
 
-}  // namespace
-
-DeviceRunResult run_on_devices(const RunOptions& o, const Prepared& p, const DeviceOptions& d,
-                               const experiment::ProgressFn& progress, DeviceRunResult* finished, const LinkSink& links) {
-  const world::Scenario& s = p.scenario.scenario;
-  // Real (or replayed) cameras through the pipeline; checked before any device is opened.
-  std::unique_ptr<PipelinePerception> pipeline;
-  if (!io::is_sim_camera_spec(d.camera)) pipeline = camera_perception(d, s);
-  else if (!d.more_cameras.empty()) throw UsageError("--camera " + d.camera + ": wmaze-sim's socket serves every camera; give it alone");
-  asio::io_context io;
+robot::ArcosOptions arcos_options(const DeviceOptions& d) {
   robot::ArcosOptions ao;
   ao.session.baud = d.baud;
   ao.session.radio_preamble = d.radio_preamble;
   ao.trans_accel_mm_s2 = d.trans_accel_mm_s2;
   ao.rot_accel_deg_s2 = d.rot_accel_deg_s2;
-  const auto window = std::chrono::milliseconds(std::llround(d.reconnect_window_s * 1000.0));
-  ao.reconnect_window = window;
+  ao.reconnect_window = std::chrono::milliseconds(std::llround(d.reconnect_window_s * 1000.0));
+  return ao;
+}
+
+robot::IrOptions ir_options(const DeviceOptions& d) {
   robot::IrOptions iro;
   iro.session.baud = d.baud;
-  iro.reconnect_window = window;
-  robot::ArcosClient arcos(io, ao);
-  robot::IrClient ir(io, iro);
-  io::SimCamera camera(io);
-  // Before the first byte goes out: the simulator's clock does not move until the first report.
-  std::optional<robot::SimClock> clock;
-  if (!d.sim_clock.empty()) clock.emplace(io, d.sim_clock, arcos.session(), ir.session());
-  if (!pipeline && d.vision) {
-    pipeline = sim_socket_perception(d.camera, vision_config_for(d.vision_config, s.name), s.name, s.perception_size());
-  } else if (!pipeline) {
-    camera.connect(d.camera);
-  }
-  arcos.connect(resolve(d.pioneer, "pioneer"));
-  ir.connect(resolve(d.ir, "ir"));
-  robot::PioneerRobot::Camera perceive = [&camera] { return camera.frame(); };
-  if (pipeline) perceive = [&pipeline] { return pipeline->perceive(); };
+  iro.reconnect_window = std::chrono::milliseconds(std::llround(d.reconnect_window_s * 1000.0));
+  return iro;
+}
 
+// The robot's behaviours from the scenario (actions, step, avoidance, arena, platform) and the device options.
+robot::PioneerOptions pioneer_options(const world::Scenario& s, const DeviceOptions& d) {
   robot::PioneerOptions po;
   for (const world::Action& a : s.actions) po.actions.push_back({a.speed_mps, a.turn_rate_rps});
   po.step_s = s.step_s;
@@ -217,7 +200,53 @@ DeviceRunResult run_on_devices(const RunOptions& o, const Prepared& p, const Dev
   // The IR sensors sit under the body: a detection puts the centre within the platform's radius plus the body's.
   po.platform = robot::PioneerOptions::Platform{s.platform.centre.x, s.platform.centre.y, s.platform.radius_m,
                                                 s.robot_radius_m};
-  robot::PioneerRobot pioneer(arcos, ir, perceive, s.perception_size(), po);
+  return po;
+}
+
+// The links as the devices report them: counters of both clients, the latest sonar ranges, the IR level.
+view::LinkCounters link_counters(const robot::ArcosClient& arcos, const robot::IrClient& ir, const robot::PioneerRobot& pioneer) {
+  view::LinkCounters c;
+  const robot::LinkStats a = arcos.stats();
+  const robot::LinkStats b = ir.stats();
+  c.frames = static_cast<std::int64_t>(a.frames + b.frames);
+  c.pioneer_frames = static_cast<std::int64_t>(a.frames);
+  c.ir_frames = static_cast<std::int64_t>(b.frames);
+  c.rejected = static_cast<std::int64_t>(a.rejected_bytes + b.rejected_bytes);
+  c.reconnects = static_cast<std::int64_t>(pioneer.reconnects());
+  const robot::ArcosState& st = arcos.state();
+  c.sonar_m.assign(st.sonar_m.begin(), st.sonar_m.end());
+  c.ir = ir.state().detected ? 1 : 0;
+  c.ir_events = static_cast<std::int64_t>(ir.state().platform_events);
+  return c;
+}
+
+}  // namespace
+
+DeviceRunResult run_on_devices(const RunOptions& o, const Prepared& p, const DeviceOptions& d,
+                               const experiment::ProgressFn& progress, DeviceRunResult* finished, const LinkSink& links) {
+  const world::Scenario& s = p.scenario.scenario;
+  // Real (or replayed) cameras through the pipeline; checked before any device is opened.
+  std::unique_ptr<PipelinePerception> pipeline;
+  if (!io::is_sim_camera_spec(d.camera)) pipeline = camera_perception(d, s);
+  else if (!d.more_cameras.empty()) throw UsageError("--camera " + d.camera + ": wmaze-sim's socket serves every camera; give it alone");
+  asio::io_context io;
+  robot::ArcosClient arcos(io, arcos_options(d));
+  robot::IrClient ir(io, ir_options(d));
+  io::SimCamera camera(io);
+  // Before the first byte goes out: the simulator's clock does not move until the first report.
+  std::optional<robot::SimClock> clock;
+  if (!d.sim_clock.empty()) clock.emplace(io, d.sim_clock, arcos.session(), ir.session());
+  if (!pipeline && d.vision) {
+    pipeline = sim_socket_perception(d.camera, vision_config_for(d.vision_config, s.name), s.name, s.perception_size());
+  } else if (!pipeline) {
+    camera.connect(d.camera);
+  }
+  arcos.connect(resolve(d.pioneer, "pioneer"));
+  ir.connect(resolve(d.ir, "ir"));
+  robot::PioneerRobot::Camera perceive = [&camera] { return camera.frame(); };
+  if (pipeline) perceive = [&pipeline] { return pipeline->perceive(); };
+
+  robot::PioneerRobot pioneer(arcos, ir, perceive, s.perception_size(), pioneer_options(s, d));
 
   DeviceRunResult r;
   r.pioneer_identity = arcos.identity().name + " (" + arcos.identity().robot_class + " " + arcos.identity().subclass + ")";
@@ -227,25 +256,8 @@ DeviceRunResult run_on_devices(const RunOptions& o, const Prepared& p, const Dev
   r.run.config.episode_redos = d.episode_redos;
   const double robot0 = arcos.state().robot_time_s;
   const auto wall0 = std::chrono::steady_clock::now();
-  // The links as the devices report them: counters of both clients, the latest sonar ranges, the IR level.
   std::function<void()> report;
-  if (links) {
-    report = [&] {
-      view::LinkCounters c;
-      const robot::LinkStats a = arcos.stats();
-      const robot::LinkStats b = ir.stats();
-      c.frames = static_cast<std::int64_t>(a.frames + b.frames);
-      c.pioneer_frames = static_cast<std::int64_t>(a.frames);
-      c.ir_frames = static_cast<std::int64_t>(b.frames);
-      c.rejected = static_cast<std::int64_t>(a.rejected_bytes + b.rejected_bytes);
-      c.reconnects = static_cast<std::int64_t>(pioneer.reconnects());
-      const robot::ArcosState& st = arcos.state();
-      c.sonar_m.assign(st.sonar_m.begin(), st.sonar_m.end());
-      c.ir = ir.state().detected ? 1 : 0;
-      c.ir_events = static_cast<std::int64_t>(ir.state().platform_events);
-      links(c);
-    };
-  }
+  if (links) report = [&] { links(link_counters(arcos, ir, pioneer)); };
   const experiment::RobotFactory factory = [&pioneer, &report](int) -> std::unique_ptr<experiment::Robot> {
     return std::make_unique<RobotRef>(pioneer, report);
   };

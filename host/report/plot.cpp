@@ -226,13 +226,16 @@ const char* colour_rgb(world::Colour c) {
   return "#000000";
 }
 
-void paths_plot(const std::filesystem::path& folder, std::vector<std::filesystem::path>& out) {
-  const auto file = folder / "paths.csv";
-  if (!std::filesystem::exists(file)) return;
-  const nlohmann::json params = read_json(folder / "parameters.json");
-  if (!params.contains("scenario") || !params["scenario"].contains("text")) return;
-  const world::Scenario s = world::parse_scenario(params["scenario"]["text"].get<std::string>(), "parameters.json");
-  const files::CsvTable csv = read_csv(file);
+// The first step of a recorded episode in paths.csv: where it started and how it ended.
+struct PathEpisode {
+  int episode;
+  double gx, gy;
+  int moves;
+  bool found;
+  double x0, y0, h0;
+};
+
+std::vector<PathEpisode> path_episodes(const files::CsvTable& csv) {
   const int c_ep = column(csv, "episode");
   const int c_gx = column(csv, "goal_x_m");
   const int c_gy = column(csv, "goal_y_m");
@@ -242,31 +245,78 @@ void paths_plot(const std::filesystem::path& folder, std::vector<std::filesystem
   const int c_x = column(csv, "x_m");
   const int c_y = column(csv, "y_m");
   const int c_h = column(csv, "heading_rad");
-  struct Ep {
-    int episode;
-    double gx, gy;
-    int moves;
-    bool found;
-    double x0, y0, h0;
-  };
-  std::vector<Ep> eps;
+  std::vector<PathEpisode> eps;
   for (const auto& r : csv.rows) {
     if (std::stoi(r[static_cast<std::size_t>(c_step)]) != 0) continue;
     const auto at = [&](int c) { return r[static_cast<std::size_t>(c)]; };
     eps.push_back({std::stoi(at(c_ep)), std::stod(at(c_gx)), std::stod(at(c_gy)), std::stoi(at(c_moves)),
                    at(c_found) == "1", std::stod(at(c_x)), std::stod(at(c_y)), std::stod(at(c_h))});
   }
-  if (eps.empty()) return;
-  // Panels: consecutive recorded episodes in groups of up to four (one per start), as recorded: the first four after
-  // each goal move and the last four before the next.
-  std::vector<std::vector<Ep>> panels;
-  for (const Ep& e : eps) {
+  return eps;
+}
+
+// Panels: consecutive recorded episodes in groups of up to four (one per start), as recorded: the first four after
+// each goal move and the last four before the next.
+std::vector<std::vector<PathEpisode>> path_panels(const std::vector<PathEpisode>& eps) {
+  std::vector<std::vector<PathEpisode>> panels;
+  for (const PathEpisode& e : eps) {
     if (panels.empty() || panels.back().size() == 4 || e.episode != panels.back().back().episode + 1 ||
         e.gx != panels.back().back().gx || e.gy != panels.back().back().gy) {
       panels.emplace_back();
     }
     panels.back().push_back(e);
   }
+  return panels;
+}
+
+// The gnuplot commands of one panel: the arena (walls, panels, avoidance margin, platform), each episode's start
+// arrow and its path.
+std::string path_panel(const world::Scenario& s, const std::vector<PathEpisode>& pan) {
+  const world::Vec2 lo = s.min_corner();
+  const world::Vec2 hi = s.max_corner();
+  const double margin = s.avoidance.rule == world::AvoidanceRule::kSimWalls ? s.avoidance.trigger_m : 0.8;
+  const char* kPathColours[4] = {"#1f4e9c", "#ff7f0e", "#7b3294", "#008080"};
+  std::string obj;
+  int n = 0;
+  obj += "unset arrow\nunset object\nunset label\n";
+  for (const world::Wall& w : s.walls) {
+    obj += fmt::format("set arrow {} from {},{} to {},{} nohead lw 2 lc rgb 'black' back\n", ++n, w.from.x, w.from.y,
+                       w.to.x, w.to.y);
+  }
+  for (const world::Panel& pl : s.panels) {
+    obj += fmt::format("set arrow {} from {},{} to {},{} nohead lw 6 lc rgb '{}' back\n", ++n, pl.end_a.x,
+                       pl.end_a.y, pl.end_b.x, pl.end_b.y, colour_rgb(pl.colour));
+  }
+  obj += fmt::format(
+      "set object 1 rect from {},{} to {},{} fs empty border lc rgb '#888888' dt 2 lw 1 back\n", lo.x + margin,
+      lo.y + margin, hi.x - margin, hi.y - margin);
+  obj += fmt::format("set object 2 circle at {},{} size {} fc rgb '#9fd3ff' fs transparent solid 0.5 border lc "
+                     "rgb '#3a8fd6' back\n",
+                     pan.front().gx, pan.front().gy, s.platform.radius_m);
+  std::string plot = "plot ";
+  std::string title = fmt::format("episodes {}-{}:", pan.front().episode + 1, pan.back().episode + 1);
+  for (std::size_t k = 0; k < pan.size(); ++k) {
+    const PathEpisode& e = pan[k];
+    obj += fmt::format("set arrow {} from {},{} to {},{} head filled size 0.25,20 lw 2 lc rgb '{}' front\n", ++n,
+                       e.x0, e.y0, e.x0 + 0.6 * std::cos(e.h0), e.y0 + 0.6 * std::sin(e.h0), kPathColours[k]);
+    title += fmt::format(" {}{}", e.moves, e.found ? "" : "x");
+    if (k > 0) plot += ", ";
+    plot += fmt::format("'paths.csv' every ::1 using ($3=={} ? $9 : NaN):10 with linespoints lw 1.5 pt 7 ps 0.3 "
+                        "lc rgb '{}'",
+                        e.episode, kPathColours[k]);
+  }
+  return obj + "set title " + quote(title + " moves (x: not found)") + " font ',8'\n" + plot + "\n";
+}
+
+void paths_plot(const std::filesystem::path& folder, std::vector<std::filesystem::path>& out) {
+  const auto file = folder / "paths.csv";
+  if (!std::filesystem::exists(file)) return;
+  const nlohmann::json params = read_json(folder / "parameters.json");
+  if (!params.contains("scenario") || !params["scenario"].contains("text")) return;
+  const world::Scenario s = world::parse_scenario(params["scenario"]["text"].get<std::string>(), "parameters.json");
+  const std::vector<PathEpisode> eps = path_episodes(read_csv(file));
+  if (eps.empty()) return;
+  const std::vector<std::vector<PathEpisode>> panels = path_panels(eps);
   const world::Vec2 lo = s.min_corner();
   const world::Vec2 hi = s.max_corner();
   const int cols = std::min<int>(4, static_cast<int>(panels.size()));
@@ -278,41 +328,7 @@ void paths_plot(const std::filesystem::path& folder, std::vector<std::filesystem
   gp += "set datafile separator ','\nset size ratio -1\nunset key\nset tics font ',7'\n";
   gp += fmt::format("set xrange [{}:{}]\nset yrange [{}:{}]\n", lo.x - 0.3, hi.x + 0.3, lo.y - 0.3, hi.y + 0.3);
   std::string body;
-  const double margin = s.avoidance.rule == world::AvoidanceRule::kSimWalls ? s.avoidance.trigger_m : 0.8;
-  const char* kPathColours[4] = {"#1f4e9c", "#ff7f0e", "#7b3294", "#008080"};
-  for (std::size_t p = 0; p < panels.size(); ++p) {
-    const auto& pan = panels[p];
-    std::string obj;
-    int n = 0;
-    obj += "unset arrow\nunset object\nunset label\n";
-    for (const world::Wall& w : s.walls) {
-      obj += fmt::format("set arrow {} from {},{} to {},{} nohead lw 2 lc rgb 'black' back\n", ++n, w.from.x, w.from.y,
-                         w.to.x, w.to.y);
-    }
-    for (const world::Panel& pl : s.panels) {
-      obj += fmt::format("set arrow {} from {},{} to {},{} nohead lw 6 lc rgb '{}' back\n", ++n, pl.end_a.x,
-                         pl.end_a.y, pl.end_b.x, pl.end_b.y, colour_rgb(pl.colour));
-    }
-    obj += fmt::format(
-        "set object 1 rect from {},{} to {},{} fs empty border lc rgb '#888888' dt 2 lw 1 back\n", lo.x + margin,
-        lo.y + margin, hi.x - margin, hi.y - margin);
-    obj += fmt::format("set object 2 circle at {},{} size {} fc rgb '#9fd3ff' fs transparent solid 0.5 border lc "
-                       "rgb '#3a8fd6' back\n",
-                       pan.front().gx, pan.front().gy, s.platform.radius_m);
-    std::string plot = "plot ";
-    std::string title = fmt::format("episodes {}-{}:", pan.front().episode + 1, pan.back().episode + 1);
-    for (std::size_t k = 0; k < pan.size(); ++k) {
-      const Ep& e = pan[k];
-      obj += fmt::format("set arrow {} from {},{} to {},{} head filled size 0.25,20 lw 2 lc rgb '{}' front\n", ++n,
-                         e.x0, e.y0, e.x0 + 0.6 * std::cos(e.h0), e.y0 + 0.6 * std::sin(e.h0), kPathColours[k]);
-      title += fmt::format(" {}{}", e.moves, e.found ? "" : "x");
-      if (k > 0) plot += ", ";
-      plot += fmt::format("'paths.csv' every ::1 using ($3=={} ? $9 : NaN):10 with linespoints lw 1.5 pt 7 ps 0.3 "
-                          "lc rgb '{}'",
-                          e.episode, kPathColours[k]);
-    }
-    body += obj + "set title " + quote(title + " moves (x: not found)") + " font ',8'\n" + plot + "\n";
-  }
+  for (const auto& pan : panels) body += path_panel(s, pan);
   const std::string heading =
       "set multiplot layout " + std::to_string(rows) + "," + std::to_string(cols) + " title " +
       quote(folder.filename().string() +

@@ -166,25 +166,10 @@ std::vector<PhaseSummary> summarise_all(const ExperimentResult& result) {
   return out;
 }
 
-nlohmann::json to_json(const ExperimentConfig& c) {
-  const auto& cp = c.learner.critic;
-  const auto& nq = c.learner.naive_q;
-  nlohmann::json learner = {
-      {"kind", to_string(c.learner.kind)},
-      {"rng", c.learner.rng == RngMode::glibc ? "glibc" : "project"},
-      {"reward",
-       {{"kind", c.learner.reward.kind == learn::RewardKind::original ? "original" : "constant"},
-        {"constant_goal_reward", c.learner.reward.constant_goal_reward}}},
-  };
-  if (c.learner.kind == LearnerKind::wmtk) {
-    learner["critic"] = {{"coding", learn::to_string(cp.coding)}, {"chunks", cp.chunks},
-                         {"learning_rate", cp.learning_rate},     {"lambda", cp.lambda},
-                         {"gamma", cp.gamma},                     {"exploration", cp.exploration},
-                         {"initial_mean", cp.initial_mean},       {"initial_spread", cp.initial_spread}};
-    const auto& ns = c.learner.nonstationary;
-    if (ns.method != learn::Adaptation::none) {
-      learner["nonstationary"] = {
-          {"method", learn::to_string(ns.method)},
+namespace {
+
+nlohmann::json nonstationary_json(const learn::NonStationaryParams& ns) {
+  return {{"method", learn::to_string(ns.method)},
           {"trend", {{"long_n", ns.trend.long_n}, {"short_n", ns.trend.short_n}, {"median_m", ns.trend.median_m}}},
           {"forgetting",
            {{"epsilon", ns.forgetting.epsilon}, {"eta", ns.forgetting.eta}, {"when", learn::to_string(ns.forgetting.when)}}},
@@ -195,39 +180,63 @@ nlohmann::json to_json(const ExperimentConfig& c) {
           {"change_point",
            {{"drift", ns.change_point.drift}, {"threshold", ns.change_point.threshold},
             {"min_episodes", ns.change_point.min_episodes}, {"decay", ns.change_point.decay}}}};
-    }
-  } else if (c.learner.kind == LearnerKind::td_mlp) {
-    const auto& m = c.learner.mlp;
-    learner["mlp"] = {{"structure", learn::to_string(m.structure)},
-                      {"perception_size", m.perception_size},
-                      {"actions", m.actions},
-                      {"hidden", m.hidden},
-                      {"hidden_activation", learn::to_string(m.hidden_activation)},
-                      {"learning_rate", m.learning_rate},
-                      {"lambda", m.lambda},
-                      {"gamma", m.gamma},
-                      {"exploration", m.exploration},
-                      {"input_scale", m.input_scale},
-                      {"init_range", m.init_range},
-                      {"output_bias", m.output_bias},
-                      {"trace", learn::to_string(m.trace)},
-                      {"target", m.target == learn::MlpTarget::q_max ? "q_max" : "sarsa"}};
-  } else if (c.learner.kind == LearnerKind::fmd_ac || c.learner.kind == LearnerKind::fmd_coord) {
-    const auto& f = c.learner.fmd;
-    learner["fmd"] = {{"directions", f.model.directions},
-                      {"gamma", f.model.gamma},
-                      {"critic_rate", f.model.critic_rate},
-                      {"actor_rate", f.model.actor_rate},
-                      {"softmax_factor", f.model.softmax_factor},
-                      {"coordinates", c.learner.kind == LearnerKind::fmd_coord},
-                      {"coord_rate", f.model.coord_rate},
-                      {"coord_lambda", f.model.coord_lambda},
-                      {"field_sigma_m", f.field.sigma_m},
-                      {"field_spacing_m", f.field.spacing_m},
-                      {"field_cutoff_sigmas", f.field.cutoff_sigmas},
-                      {"action_turns_rad", f.action_turns_rad}};
-  } else if (c.learner.kind == LearnerKind::sr) {
-    const auto& r = c.learner.sr;
+}
+
+nlohmann::json mlp_json(const learn::TdMlpParams& m) {
+  return {{"structure", learn::to_string(m.structure)},
+          {"perception_size", m.perception_size},
+          {"actions", m.actions},
+          {"hidden", m.hidden},
+          {"hidden_activation", learn::to_string(m.hidden_activation)},
+          {"learning_rate", m.learning_rate},
+          {"lambda", m.lambda},
+          {"gamma", m.gamma},
+          {"exploration", m.exploration},
+          {"input_scale", m.input_scale},
+          {"init_range", m.init_range},
+          {"output_bias", m.output_bias},
+          {"trace", learn::to_string(m.trace)},
+          {"target", m.target == learn::MlpTarget::q_max ? "q_max" : "sarsa"}};
+}
+
+nlohmann::json fmd_json(const LearnerConfig& l) {
+  const auto& f = l.fmd;
+  return {{"directions", f.model.directions},
+          {"gamma", f.model.gamma},
+          {"critic_rate", f.model.critic_rate},
+          {"actor_rate", f.model.actor_rate},
+          {"softmax_factor", f.model.softmax_factor},
+          {"coordinates", l.kind == LearnerKind::fmd_coord},
+          {"coord_rate", f.model.coord_rate},
+          {"coord_lambda", f.model.coord_lambda},
+          {"field_sigma_m", f.field.sigma_m},
+          {"field_spacing_m", f.field.spacing_m},
+          {"field_cutoff_sigmas", f.field.cutoff_sigmas},
+          {"action_turns_rad", f.action_turns_rad}};
+}
+
+// The learner: its kind, random generator and reward, and the parameters of that kind.
+nlohmann::json learner_json(const LearnerConfig& l) {
+  nlohmann::json learner = {
+      {"kind", to_string(l.kind)},
+      {"rng", l.rng == RngMode::glibc ? "glibc" : "project"},
+      {"reward",
+       {{"kind", l.reward.kind == learn::RewardKind::original ? "original" : "constant"},
+        {"constant_goal_reward", l.reward.constant_goal_reward}}},
+  };
+  if (l.kind == LearnerKind::wmtk) {
+    const auto& cp = l.critic;
+    learner["critic"] = {{"coding", learn::to_string(cp.coding)}, {"chunks", cp.chunks},
+                         {"learning_rate", cp.learning_rate},     {"lambda", cp.lambda},
+                         {"gamma", cp.gamma},                     {"exploration", cp.exploration},
+                         {"initial_mean", cp.initial_mean},       {"initial_spread", cp.initial_spread}};
+    if (l.nonstationary.method != learn::Adaptation::none) learner["nonstationary"] = nonstationary_json(l.nonstationary);
+  } else if (l.kind == LearnerKind::td_mlp) {
+    learner["mlp"] = mlp_json(l.mlp);
+  } else if (l.kind == LearnerKind::fmd_ac || l.kind == LearnerKind::fmd_coord) {
+    learner["fmd"] = fmd_json(l);
+  } else if (l.kind == LearnerKind::sr) {
+    const auto& r = l.sr;
     learner["sr"] = {{"states", r.place_cells ? "place-cells" : "som"},
                      {"cells", {r.cells_x, r.cells_y}},
                      {"directions", r.directions},
@@ -236,12 +245,20 @@ nlohmann::json to_json(const ExperimentConfig& c) {
                      {"reward_rate", r.model.reward_rate},
                      {"exploration", r.model.exploration}};
   } else {
+    const auto& nq = l.naive_q;
     learner["naive_q"] = {{"actions", nq.actions},           {"learning_rate", nq.learning_rate},
                           {"lambda", nq.lambda},             {"gamma", nq.gamma},
                           {"exploration", nq.exploration},   {"initial_mean", nq.initial_mean},
                           {"initial_spread", nq.initial_spread}, {"gamma_in_trace", nq.gamma_in_trace},
                           {"replacing", nq.replacing}};
   }
+  return learner;
+}
+
+}  // namespace
+
+nlohmann::json to_json(const ExperimentConfig& c) {
+  const nlohmann::json learner = learner_json(c.learner);
   return {{"seed", c.seed},
           {"seed_split", "splitmix64(splitmix64(splitmix64(seed) + trial) + stream)"},
           {"trials", c.trials},

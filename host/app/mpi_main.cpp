@@ -107,50 +107,24 @@ class MpiExecutor final : public wmaze::app::UnitExecutor {
                const std::function<void(std::size_t)>& local,
                const std::function<void(std::size_t, const std::string&)>& done,
                const std::function<bool()>& stopping) override {
-    std::mutex next_mutex;
-    std::size_t next = 0;
-    const auto take = [&]() -> std::optional<std::size_t> {
-      const std::scoped_lock lock(next_mutex);
-      if (next >= todo.size() || stopping()) return std::nullopt;
-      return next++;
-    };
-    std::mutex done_mutex;
-    std::exception_ptr error;
+    Round round(cells, todo, done, stopping);
     std::atomic<int> local_running{threads};
     const auto worker = [&] {
       try {
-        while (const auto i = take()) {
+        while (const auto i = round.take()) {
           local(*i);
           ++ran_here_;
         }
       } catch (...) {
-        const std::scoped_lock lock(done_mutex);
-        if (!error) error = std::current_exception();
-        const std::scoped_lock lock_next(next_mutex);
-        next = todo.size();
+        round.fail(std::current_exception());
       }
       --local_running;
     };
     std::vector<std::jthread> pool;
     for (int k = 0; k < threads; ++k) pool.emplace_back(worker);
-
-    // Each rank holds up to kDepth units (one running, the next already in its queue), so that it never waits
-    // for this loop, which can then look for messages only every millisecond.
-    constexpr std::size_t kDepth = 2;
     std::vector<std::deque<std::size_t>> outstanding(static_cast<std::size_t>(ranks_));
     for (;;) {
-      for (int r = 1; r < ranks_; ++r) {
-        auto& mine = outstanding[static_cast<std::size_t>(r)];
-        while (ready_[static_cast<std::size_t>(r)] && mine.size() < kDepth) {
-          const auto i = take();
-          if (!i) break;
-          const Unit& u = todo[*i];
-          outbox_.send(
-              nlohmann::json{{"spec", cells[static_cast<std::size_t>(u.cell)]}, {"cell", u.cell}, {"trial", u.trial}}.dump(),
-              r, kWork);
-          mine.push_back(*i);
-        }
-      }
+      hand_out(round, outstanding);
       bool busy = local_running.load() > 0;
       for (int r = 1; r < ranks_; ++r) busy = busy || !outstanding[static_cast<std::size_t>(r)].empty();
       if (!busy) break;
@@ -166,32 +140,10 @@ class MpiExecutor final : public wmaze::app::UnitExecutor {
         std::this_thread::sleep_for(std::chrono::milliseconds(1));
         continue;
       }
-      const std::string text = receive_text(status);
-      const auto r = static_cast<std::size_t>(status.MPI_SOURCE);
-      ready_[r] = true;
-      auto& mine = outstanding[r];
-      if (status.MPI_TAG == kResult && !mine.empty()) {
-        const std::size_t i = mine.front();  // a rank runs its units in the order it got them
-        mine.pop_front();
-        ++ran_by_[r];
-        const std::scoped_lock lock(done_mutex);
-        try {
-          done(i, text);
-        } catch (...) {
-          if (!error) error = std::current_exception();
-        }
-      } else if (status.MPI_TAG == kError) {
-        if (!mine.empty()) mine.pop_front();
-        const std::scoped_lock lock(done_mutex);
-        if (!error) {
-          error = std::make_exception_ptr(std::runtime_error("rank " + std::to_string(r) + ": " + text));
-        }
-        const std::scoped_lock lock_next(next_mutex);
-        next = todo.size();
-      }
+      receive(round, status, outstanding);
     }
     pool.clear();
-    if (error) std::rethrow_exception(error);
+    if (round.error) std::rethrow_exception(round.error);
   }
 
   // Every rank has said it is ready (before the first unit) and is told to quit at the end.
@@ -216,6 +168,79 @@ class MpiExecutor final : public wmaze::app::UnitExecutor {
   }
 
  private:
+  // One call of execute: the units not yet handed out, and the first error of any thread or rank.
+  struct Round {
+    Round(const std::vector<nlohmann::json>& c, const std::vector<Unit>& t,
+          const std::function<void(std::size_t, const std::string&)>& d, const std::function<bool()>& s)
+        : cells(c), todo(t), done(d), stopping(s) {}
+    const std::vector<nlohmann::json>& cells;
+    const std::vector<Unit>& todo;
+    const std::function<void(std::size_t, const std::string&)>& done;
+    const std::function<bool()>& stopping;
+    std::mutex next_mutex;
+    std::size_t next = 0;
+    std::mutex done_mutex;  // done() and error
+    std::exception_ptr error;
+
+    std::optional<std::size_t> take() {
+      const std::scoped_lock lock(next_mutex);
+      if (next >= todo.size() || stopping()) return std::nullopt;
+      return next++;
+    }
+    // Keeps the first error and hands out nothing more.
+    void fail(std::exception_ptr e) {
+      {
+        const std::scoped_lock lock(done_mutex);
+        if (!error) error = std::move(e);
+      }
+      const std::scoped_lock lock_next(next_mutex);
+      next = todo.size();
+    }
+    void finished(std::size_t i, const std::string& text) {
+      const std::scoped_lock lock(done_mutex);
+      try {
+        done(i, text);
+      } catch (...) {
+        if (!error) error = std::current_exception();
+      }
+    }
+  };
+
+  // Each rank holds up to kDepth units (one running, the next already in its queue), so that it never waits
+  // for this loop, which can then look for messages only every millisecond.
+  void hand_out(Round& round, std::vector<std::deque<std::size_t>>& outstanding) {
+    constexpr std::size_t kDepth = 2;
+    for (int r = 1; r < ranks_; ++r) {
+      auto& mine = outstanding[static_cast<std::size_t>(r)];
+      while (ready_[static_cast<std::size_t>(r)] && mine.size() < kDepth) {
+        const auto i = round.take();
+        if (!i) break;
+        const Unit& u = round.todo[*i];
+        outbox_.send(
+            nlohmann::json{{"spec", round.cells[static_cast<std::size_t>(u.cell)]}, {"cell", u.cell}, {"trial", u.trial}}.dump(),
+            r, kWork);
+        mine.push_back(*i);
+      }
+    }
+  }
+
+  // A rank's message: ready, the result of its oldest unit, or its error.
+  void receive(Round& round, const MPI_Status& status, std::vector<std::deque<std::size_t>>& outstanding) {
+    const std::string text = receive_text(status);
+    const auto r = static_cast<std::size_t>(status.MPI_SOURCE);
+    ready_[r] = true;
+    auto& mine = outstanding[r];
+    if (status.MPI_TAG == kResult && !mine.empty()) {
+      const std::size_t i = mine.front();  // a rank runs its units in the order it got them
+      mine.pop_front();
+      ++ran_by_[r];
+      round.finished(i, text);
+    } else if (status.MPI_TAG == kError) {
+      if (!mine.empty()) mine.pop_front();
+      round.fail(std::make_exception_ptr(std::runtime_error("rank " + std::to_string(r) + ": " + text)));
+    }
+  }
+
   int ranks_;
   Outbox outbox_;
   std::vector<bool> ready_;

@@ -24,64 +24,46 @@ struct TrainArgs {
   view::ViewOptions view;
 };
 
-int train(const TrainArgs& a) {
-  const LoadedScenario scenario = load_named_scenario(a.run.scenario);
-  const std::filesystem::path folder = journaled_folder(a.journal, a.out, "train");
+void print_header(const TrainArgs& a, const LoadedScenario& scenario) {
   const world::Scenario& s = scenario.scenario;
-  if (!a.json) {
-    std::cout << "wmaze train: scenario " << s.name << " (" << scenario.path.string() << "), seed " << a.run.seed
-              << ", " << a.run.trials << (a.run.trials == 1 ? " trial" : " trials") << " of " << a.run.training
-              << " training + " << a.run.evaluation << " evaluation episodes\n"
-              << std::flush;
-  }
-  TrialEngine engine(folder, a.journal, "train");
-  const Prepared& p = engine.prepared(a.run);
-  if (!a.json) {
-    std::printf("  SOM %dx%d on %d %s vectors: quantisation error %.1f px, topographic error %.3f%s\n",
-                p.som.som.width(), p.som.som.height(), p.som.meta.samples,
-                s.som_data.method == world::SomDataMethod::kRandomPoses ? "random-pose" : "roaming",
-                p.som.meta.quantisation_error, p.som.meta.topographic_error,
-                p.som.from_cache ? " (cached)" : "");
-    std::printf("  learner %s: epsilon %.2f, alpha %g, lambda %.2f, mu %.1f, %s AFV, %s reward%s\n",
-                a.run.learner.c_str(), a.run.epsilon, a.run.alpha, a.run.lambda, a.run.mu, a.run.coding.c_str(),
-                a.run.reward.c_str(), a.run.place_cells ? ", place cells" : "");
-    std::fflush(stdout);
-  }
-  const std::unique_ptr<view::LiveView> live = start_live_view(a.view, a.run, p, "train");
-  const auto started = std::chrono::steady_clock::now();
-  const auto results = engine.run("trials", {a.run}, "  training");
-  const double run_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-  if (live) live->finish();
-  if (!results) {
-    engine.finish();
-    if (a.json) {
-      std::cout << nlohmann::json{{"shard", engine.shard().text()}, {"run_folder", folder.string()}}.dump(2) << '\n';
-    } else {
-      std::printf("  shard %s done: its trials are in %s; join the shards with wmaze merge\n",
-                  engine.shard().text().c_str(), folder.string().c_str());
-    }
-    return 0;
-  }
-  const RunResult& r = results->front();
-  TrialEngine::write_results(folder, r, run_extra(a.run, p));
-  engine.finish();
+  std::cout << "wmaze train: scenario " << s.name << " (" << scenario.path.string() << "), seed " << a.run.seed
+            << ", " << a.run.trials << (a.run.trials == 1 ? " trial" : " trials") << " of " << a.run.training
+            << " training + " << a.run.evaluation << " evaluation episodes\n"
+            << std::flush;
+}
 
-  if (a.json) {
-    nlohmann::json j = {{"scenario", s.name},
-                        {"seed", a.run.seed},
-                        {"trials", a.run.trials},
-                        {"geometric_floor", floor_json(s)},
-                        {"run_folder", folder.string()},
-                        {"run_seconds", run_seconds}};  // the trials alone, wall clock (not a result: it varies)
-    if (r.untrained) j["untrained"] = experiment::to_json(*r.untrained);
-    if (r.training) j["training"] = experiment::to_json(*r.training);
-    if (r.evaluation) j["evaluation"] = experiment::to_json(*r.evaluation);
-    if (const auto e = summarise_over_soms(r.result, experiment::Phase::evaluation, a.run.som_seeds)) {
-      j["evaluation_over_soms"] = experiment::to_json(*e);
-    }
-    std::cout << j.dump(2) << '\n';
-    return 0;
+void print_setup(const TrainArgs& a, const world::Scenario& s, const Prepared& p) {
+  std::printf("  SOM %dx%d on %d %s vectors: quantisation error %.1f px, topographic error %.3f%s\n",
+              p.som.som.width(), p.som.som.height(), p.som.meta.samples,
+              s.som_data.method == world::SomDataMethod::kRandomPoses ? "random-pose" : "roaming",
+              p.som.meta.quantisation_error, p.som.meta.topographic_error,
+              p.som.from_cache ? " (cached)" : "");
+  std::printf("  learner %s: epsilon %.2f, alpha %g, lambda %.2f, mu %.1f, %s AFV, %s reward%s\n",
+              a.run.learner.c_str(), a.run.epsilon, a.run.alpha, a.run.lambda, a.run.mu, a.run.coding.c_str(),
+              a.run.reward.c_str(), a.run.place_cells ? ", place cells" : "");
+  std::fflush(stdout);
+}
+
+nlohmann::json train_json(const TrainArgs& a, const world::Scenario& s, const RunResult& r,
+                          const std::filesystem::path& folder, double run_seconds) {
+  nlohmann::json j = {{"scenario", s.name},
+                      {"seed", a.run.seed},
+                      {"trials", a.run.trials},
+                      {"geometric_floor", floor_json(s)},
+                      {"run_folder", folder.string()},
+                      {"run_seconds", run_seconds}};  // the trials alone, wall clock (not a result: it varies)
+  if (r.untrained) j["untrained"] = experiment::to_json(*r.untrained);
+  if (r.training) j["training"] = experiment::to_json(*r.training);
+  if (r.evaluation) j["evaluation"] = experiment::to_json(*r.evaluation);
+  if (const auto e = summarise_over_soms(r.result, experiment::Phase::evaluation, a.run.som_seeds)) {
+    j["evaluation_over_soms"] = experiment::to_json(*e);
   }
+  return j;
+}
+
+void print_result(const TrainArgs& a, const LoadedScenario& scenario, const RunResult& r,
+                  const std::filesystem::path& folder) {
+  const world::Scenario& s = scenario.scenario;
   std::printf("\n  evaluation (%d episodes%s)   moves, mean [95%% CI]   not found   trials solving all\n",
               a.run.evaluation, a.run.trials > 1 ? " per trial" : "");
   auto row = [](const char* label, const experiment::PhaseSummary& ps) {
@@ -103,6 +85,40 @@ int train(const TrainArgs& a) {
   std::printf("  assumptions of scenario %s (%s, also in parameters.json):\n", s.name.c_str(),
               scenario.path.string().c_str());
   for (const std::string& line : s.assumptions) std::printf("    - %s\n", line.c_str());
+}
+
+// Runs the trials (journaled), writes the run folder, then prints the result as a table or JSON.
+int train(const TrainArgs& a) {
+  const LoadedScenario scenario = load_named_scenario(a.run.scenario);
+  const std::filesystem::path folder = journaled_folder(a.journal, a.out, "train");
+  const world::Scenario& s = scenario.scenario;
+  if (!a.json) print_header(a, scenario);
+  TrialEngine engine(folder, a.journal, "train");
+  const Prepared& p = engine.prepared(a.run);
+  if (!a.json) print_setup(a, s, p);
+  const std::unique_ptr<view::LiveView> live = start_live_view(a.view, a.run, p, "train");
+  const auto started = std::chrono::steady_clock::now();
+  const auto results = engine.run("trials", {a.run}, "  training");
+  const double run_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  if (live) live->finish();
+  if (!results) {
+    engine.finish();
+    if (a.json) {
+      std::cout << nlohmann::json{{"shard", engine.shard().text()}, {"run_folder", folder.string()}}.dump(2) << '\n';
+    } else {
+      std::printf("  shard %s done: its trials are in %s; join the shards with wmaze merge\n",
+                  engine.shard().text().c_str(), folder.string().c_str());
+    }
+    return 0;
+  }
+  const RunResult& r = results->front();
+  TrialEngine::write_results(folder, r, run_extra(a.run, p));
+  engine.finish();
+  if (a.json) {
+    std::cout << train_json(a, s, r, folder, run_seconds).dump(2) << '\n';
+  } else {
+    print_result(a, scenario, r, folder);
+  }
   return 0;
 }
 

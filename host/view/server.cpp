@@ -133,6 +133,11 @@ struct Server::Impl {
   void accept();
   void tick();
   void refresh();
+  void take_episodes();
+  bool take_links();
+  void take_frames();
+  bool take_events();
+  [[nodiscard]] json state_json() const;
   void restart(json new_hello);  // on the io thread
 };
 
@@ -609,16 +614,11 @@ void Server::Impl::accept() {
   });
 }
 
-// Takes what the run published since the last tick: the latest sample, new episodes, the recent trails.
-void Server::Impl::refresh() {
-  if (feed == nullptr) return;
-  if (feed->copy_sample_if_newer(have_sample ? latest.version : 0, latest)) {
-    have_sample = true;
-  }
+// New episodes, each with the running mean over the last ten episodes of the same trial and phase.
+void Server::Impl::take_episodes() {
   const std::size_t before = episodes.size();
   feed->copy_episodes(before, episodes);
   for (std::size_t i = before; i < episodes.size(); ++i) {
-    // Running mean over the last ten episodes of the same trial and phase.
     double sum = 0.0;
     int n = 0;
     for (std::size_t j = i + 1; j-- > 0 && n < 10;) {
@@ -631,7 +631,10 @@ void Server::Impl::refresh() {
     }
     running_mean.push_back(n > 0 ? sum / n : 0.0);
   }
-  trails_version = feed->copy_recent_trails(trails_version, trails);
+}
+
+// The link counters, when they changed (true then).
+bool Server::Impl::take_links() {
   std::optional<LinkCounters> now_links = feed->links();
   const auto same = [](const LinkCounters& a, const LinkCounters& b) {
     return a.frames == b.frames && a.rejected == b.rejected && a.reconnects == b.reconnects && a.ir == b.ir &&
@@ -642,74 +645,102 @@ void Server::Impl::refresh() {
     links = std::move(now_links);
     ++links_version;
   }
-  if (feed->copy_frames_if_newer(frames_version, frames, frames_version)) {
-    frames_jpeg.clear();
-    std::vector<unsigned char> jpeg;
-    for (const cv::Mat& f : frames) {
-      jpeg.clear();
-      if (!f.empty() && cv::imencode(".jpg", f, jpeg, {cv::IMWRITE_JPEG_QUALITY, 70})) {
-        frames_jpeg.push_back(foxglove::base64(std::string_view(reinterpret_cast<const char*>(jpeg.data()), jpeg.size())));
-      }
+  return links_new;
+}
+
+// New camera frames, as base64 JPEG.
+void Server::Impl::take_frames() {
+  if (!feed->copy_frames_if_newer(frames_version, frames, frames_version)) return;
+  frames_jpeg.clear();
+  std::vector<unsigned char> jpeg;
+  for (const cv::Mat& f : frames) {
+    jpeg.clear();
+    if (!f.empty() && cv::imencode(".jpg", f, jpeg, {cv::IMWRITE_JPEG_QUALITY, 70})) {
+      frames_jpeg.push_back(foxglove::base64(std::string_view(reinterpret_cast<const char*>(jpeg.data()), jpeg.size())));
     }
   }
+}
+
+// New learner events (the last kKeptEvents kept); true when there were any.
+bool Server::Impl::take_events() {
   const std::uint64_t serial_before = events_serial;
   events_serial = feed->copy_events(events_serial, events);
   if (events.size() > LiveFeed::kKeptEvents) events.erase(events.begin(), events.end() - LiveFeed::kKeptEvents);
-  const bool events_new = events_serial != serial_before;
+  return events_serial != serial_before;
+}
+
+// The page's "state" message: the run's controls, the latest sample, the last events and the links.
+json Server::Impl::state_json() const {
+  json s = {{"type", "state"},
+            {"paused", feed->paused()},
+            {"speed", feed->speed()},
+            {"finished", feed->finished()},
+            {"episodes_done", episodes.size()},
+            {"notice", feed->last_notice()}};
+  if (have_sample) {
+    const LiveSample& l = latest;
+    s["version"] = l.version;
+    s["published_unix_ms"] = l.published_unix_ms;
+    s["cell"] = l.cell;
+    s["trial"] = l.trial;
+    s["phase"] = l.phase;
+    s["episode"] = l.episode;
+    s["step"] = l.step;
+    s["pose"] = {l.pose.x_m, l.pose.y_m, l.pose.heading_rad};
+    s["trail"] = trail_json(l.trail);
+    s["perception"] = l.perception;
+    s["node"] = l.node;
+    s["state"] = l.state;
+    s["action"] = l.action;
+    s["greedy"] = l.greedy;
+    s["value"] = l.value;
+    s["platform"] = {l.platform_x_m, l.platform_y_m};
+    if (l.trace_length >= 0) {
+      s["learner"] = {{"trace_length", l.trace_length}, {"td_error", std::isfinite(l.td_error) ? json(l.td_error) : json()},
+                      {"forgetting", std::isfinite(l.forgetting) ? json(l.forgetting) : json()}};
+    }
+  }
+  if (!events.empty()) {
+    json list = json::array();
+    constexpr std::size_t kShown = 20;
+    for (std::size_t i = events.size() > kShown ? events.size() - kShown : 0; i < events.size(); ++i) {
+      const LearnerEvent& e = events[i];
+      list.push_back({{"serial", e.serial}, {"trial", e.trial}, {"phase", e.phase}, {"episode", e.episode},
+                      {"step", e.step}, {"kind", e.kind}, {"text", e.text}});
+    }
+    s["events"] = list;
+    s["events_total"] = events_serial;
+  }
+  if (links) {
+    json sonar = json::array();
+    for (const float r : links->sonar_m) sonar.push_back(std::isfinite(r) ? json(r) : json(nullptr));
+    s["links"] = {{"frames", links->frames},       {"pioneer_frames", links->pioneer_frames},
+                  {"ir_frames", links->ir_frames}, {"rejected", links->rejected},
+                  {"reconnects", links->reconnects}, {"sonar_m", sonar},
+                  {"ir", links->ir},               {"ir_events", links->ir_events}};
+  }
+  return s;
+}
+
+// Takes what the run published since the last tick: the latest sample, new episodes, the recent trails, and
+// rebuilds the state message when anything it shows changed.
+void Server::Impl::refresh() {
+  if (feed == nullptr) return;
+  if (feed->copy_sample_if_newer(have_sample ? latest.version : 0, latest)) {
+    have_sample = true;
+  }
+  const std::size_t before = episodes.size();
+  take_episodes();
+  trails_version = feed->copy_recent_trails(trails_version, trails);
+  const bool links_new = take_links();
+  take_frames();
+  const bool events_new = take_events();
   const std::uint64_t version = (have_sample ? latest.version : 0) * 4 + (feed->paused() ? 1 : 0) +
                                 (feed->finished() ? 2 : 0);
   if (version != built_from || episodes.size() != before || links_new || events_new) {
     built_from = version;
     ++state_version;
-    json s = {{"type", "state"},
-              {"paused", feed->paused()},
-              {"speed", feed->speed()},
-              {"finished", feed->finished()},
-              {"episodes_done", episodes.size()},
-              {"notice", feed->last_notice()}};
-    if (have_sample) {
-      const LiveSample& l = latest;
-      s["version"] = l.version;
-      s["published_unix_ms"] = l.published_unix_ms;
-      s["cell"] = l.cell;
-      s["trial"] = l.trial;
-      s["phase"] = l.phase;
-      s["episode"] = l.episode;
-      s["step"] = l.step;
-      s["pose"] = {l.pose.x_m, l.pose.y_m, l.pose.heading_rad};
-      s["trail"] = trail_json(l.trail);
-      s["perception"] = l.perception;
-      s["node"] = l.node;
-      s["state"] = l.state;
-      s["action"] = l.action;
-      s["greedy"] = l.greedy;
-      s["value"] = l.value;
-      s["platform"] = {l.platform_x_m, l.platform_y_m};
-      if (l.trace_length >= 0) {
-        s["learner"] = {{"trace_length", l.trace_length}, {"td_error", std::isfinite(l.td_error) ? json(l.td_error) : json()},
-                        {"forgetting", std::isfinite(l.forgetting) ? json(l.forgetting) : json()}};
-      }
-    }
-    if (!events.empty()) {
-      json list = json::array();
-      constexpr std::size_t kShown = 20;
-      for (std::size_t i = events.size() > kShown ? events.size() - kShown : 0; i < events.size(); ++i) {
-        const LearnerEvent& e = events[i];
-        list.push_back({{"serial", e.serial}, {"trial", e.trial}, {"phase", e.phase}, {"episode", e.episode},
-                        {"step", e.step}, {"kind", e.kind}, {"text", e.text}});
-      }
-      s["events"] = list;
-      s["events_total"] = events_serial;
-    }
-    if (links) {
-      json sonar = json::array();
-      for (const float r : links->sonar_m) sonar.push_back(std::isfinite(r) ? json(r) : json(nullptr));
-      s["links"] = {{"frames", links->frames},       {"pioneer_frames", links->pioneer_frames},
-                    {"ir_frames", links->ir_frames}, {"rejected", links->rejected},
-                    {"reconnects", links->reconnects}, {"sonar_m", sonar},
-                    {"ir", links->ir},               {"ir_events", links->ir_events}};
-    }
-    state = std::move(s);
+    state = state_json();
   }
 }
 

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <cstring>
 #include <fstream>
+#include <immintrin.h>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <numeric>
@@ -206,6 +207,177 @@ int first_index_of(const float* dist, const float* block_min, int n, float best)
   return first;
 }
 
+// The BMU from rigorous bounds on every node's float distance, computed over only the dimensions where x is not 0 (a
+// few: the panels in view), so that in the usual case no float distance is summed at all.
+//
+// Let D be node c's distance in real arithmetic, sum_d (c_d - x_d)^2, and F the float the exact kernels give (terms
+// fl(fl(c_d - x_d)^2) summed in order). With u = 2^-24, n = dim: fl(c - x) = (c - x)(1 + e1), the square adds a
+// (1 + e2) and at most 2^-150 when it underflows, and each of the n - 1 additions of non-negative terms a (1 + e);
+// so (1 - (n + 2) u) D - n 2^-150 <= F <= (1 + 1.01 (n + 2) u) D + 1.01 n 2^-150 (for (n + 2) u <= 0.01).
+// D is also Q + X - P, with Q = sum_d c_d^2 (kept per node in double, rounded only by its n - 1 additions of exact,
+// non-negative squares), X = sum x_d^2 (double, exact squares, k additions) and P = sum 2 x_d c_d over the k
+// dimensions where x is not 0, summed in float: each product and addition rounds once (and a product may underflow
+// by 2^-150), and |2xc| <= x^2 + c^2, so |P - P*| <= 1.01 (k + 1) u (Q + X) + 1.01 k 2^-150. With v = 2^-53 the
+// double roundings (Q, X, E = (Q + X) - P) add at most 4 (n + 2) v (Q + X). The bounds below take four times the
+// double margin and twice the float ones, which also covers the roundings of computing them. Below kHugeDistance
+// (Q and X; checked) no float here or in the exact sums overflows. Every node whose lower bound is above the
+// smallest upper bound is farther than the minimum (F > lo > best_hi >= F_min): if one node remains it is the
+// first index of the minimum (a tie would have left two); if several remain (about 1 search in 10,000 on the
+// loop's perceptions), their float distances decide, in index order. Returns -1 when the bounds cannot be used (a
+// NaN, an infinity or a huge value in x or in the result): the exact kernel decides then.
+constexpr int kMaxBoundDims = 4096;
+constexpr double kHugeDistance = 1e30;  // with Q and X below it, no float sum here or in the bounds overflows
+constexpr int kBoundVectors = 8;  // accumulators at once: independent additions to keep the adders busy
+
+// The dimensions where x is not 0, in order, into seen; returns how many. A NaN counts (X is then NaN and the exact
+// kernel decides). Without a branch per dimension: which bins hold a panel is not predictable.
+__attribute__((target("default"))) int seen_dimensions(const float* x, int dim, int* seen) noexcept {
+  int k = 0;
+  for (int d = 0; d < dim; ++d) {
+    seen[k] = d;
+    k += x[d] != 0.0F ? 1 : 0;
+  }
+  return k;
+}
+__attribute__((target("avx512f"))) int seen_dimensions(const float* x, int dim, int* seen) noexcept {
+  int k = 0;
+  __m512i index = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+  const __m512i step = _mm512_set1_epi32(16);
+  for (int d = 0; d < dim; d += 16) {
+    const int left = dim - d;
+    const __mmask16 in = left >= 16 ? static_cast<__mmask16>(0xFFFF) : static_cast<__mmask16>((1U << left) - 1U);
+    const __m512 v = _mm512_maskz_loadu_ps(in, x + d);
+    const __mmask16 nonzero = _mm512_mask_cmp_ps_mask(in, v, _mm512_setzero_ps(), _CMP_NEQ_UQ);
+    _mm512_mask_compressstoreu_epi32(seen + k, nonzero, index);
+    k += __builtin_popcount(nonzero);
+    index = _mm512_add_epi32(index, step);
+  }
+  return k;
+}
+
+template <class VF, class HF, class VD>
+__attribute__((always_inline)) inline int bounded_bmu_kernel(const float* __restrict codebook,
+                                                             const double* __restrict norms, int nodes, int dim,
+                                                             const float* __restrict x, double* __restrict lo) noexcept {
+  constexpr int kLanes = static_cast<int>(sizeof(VF) / sizeof(float));
+  constexpr int kHalf = kLanes / 2;
+  static_assert(sizeof(VD) == sizeof(VF) && 2 * sizeof(HF) == sizeof(VF));
+  int seen[kMaxBoundDims];
+  float two_x[kMaxBoundDims];
+  const int k = seen_dimensions(x, dim, seen);
+  double xx = 0.0;
+  for (int i = 0; i < k; ++i) {
+    const double xd = x[seen[i]];
+    xx += xd * xd;
+    two_x[i] = 2.0F * x[seen[i]];  // exact: |x| < 1e15
+  }
+  if (!(xx < kHugeDistance)) return -1;
+  const double spread = 16.0 * (dim + 2) * 0x1p-53 + 4.0 * (k + 1) * 0x1p-24;
+  const double p_tiny = k * 0x1p-148;
+  const double up = 1.0 + 2.0 * (dim + 2) * 0x1p-24;
+  const double down = 1.0 - 2.0 * (dim + 2) * 0x1p-24;
+  const double tiny = dim * 0x1p-148;
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  VD best = VD{} + kInf;
+  const auto finish_half = [&](VD p, int n) {
+    VD q;
+    std::memcpy(&q, norms + n, sizeof q);
+    const VD qx = q + xx;
+    const VD e = qx - p;
+    const VD err = spread * qx + p_tiny;
+    const VD hi = (e + err) * up + tiny;
+    const VD l = (e - err) * down - tiny;
+    std::memcpy(lo + n, &l, sizeof l);
+    best = hi < best ? hi : best;
+  };
+  const auto finish = [&](VF p, int n) {
+    HF lo_half;
+    HF hi_half;
+    std::memcpy(&lo_half, &p, sizeof lo_half);
+    std::memcpy(&hi_half, reinterpret_cast<const char*>(&p) + sizeof lo_half, sizeof hi_half);
+    finish_half(__builtin_convertvector(lo_half, VD), n);
+    finish_half(__builtin_convertvector(hi_half, VD), n + kHalf);
+  };
+  int n = 0;
+  for (; n + kBoundVectors * kLanes <= nodes; n += kBoundVectors * kLanes) {
+    VF p[kBoundVectors] = {};
+    for (int i = 0; i < k; ++i) {
+      const float* col = codebook + static_cast<std::ptrdiff_t>(seen[i]) * nodes + n;
+      const float t = two_x[i];
+      for (int v = 0; v < kBoundVectors; ++v) {
+        VF c;
+        std::memcpy(&c, col + v * kLanes, sizeof c);
+        p[v] += t * c;
+      }
+    }
+    for (int v = 0; v < kBoundVectors; ++v) finish(p[v], n + v * kLanes);
+  }
+  for (; n + kLanes <= nodes; n += kLanes) {
+    VF p = {};
+    for (int i = 0; i < k; ++i) {
+      VF c;
+      std::memcpy(&c, codebook + static_cast<std::ptrdiff_t>(seen[i]) * nodes + n, sizeof c);
+      p += two_x[i] * c;
+    }
+    finish(p, n);
+  }
+  double best_hi = kInf;
+  for (int lane = 0; lane < kHalf; ++lane) best_hi = best[lane] < best_hi ? best[lane] : best_hi;
+  for (; n < nodes; ++n) {
+    float p = 0.0F;
+    for (int i = 0; i < k; ++i) p += two_x[i] * codebook[static_cast<std::ptrdiff_t>(seen[i]) * nodes + n];
+    const double qx = norms[n] + xx;
+    const double e = qx - p;
+    const double err = spread * qx + p_tiny;
+    const double hi = (e + err) * up + tiny;
+    lo[n] = (e - err) * down - tiny;
+    best_hi = hi < best_hi ? hi : best_hi;
+  }
+  if (!(best_hi < kHugeDistance)) return -1;
+  int count = 0;
+  int winner = -1;
+  for (int m = 0; m < nodes; ++m) {
+    const bool candidate = lo[m] <= best_hi;
+    count += candidate ? 1 : 0;
+    winner = candidate ? m : winner;
+  }
+  if (count == 1) return winner;
+  // Near ties (rare): the float distances of the nodes left, summed as the exact kernels do.
+  winner = -1;
+  float winner_d = 0.0F;
+  for (int m = 0; m < nodes; ++m) {
+    if (!(lo[m] <= best_hi)) continue;
+    float acc = 0.0F;
+    for (int d = 0; d < dim; ++d) {
+      const float diff = codebook[static_cast<std::ptrdiff_t>(d) * nodes + m] - x[d];
+      acc += diff * diff;
+    }
+    if (winner < 0 || acc < winner_d) {
+      winner = m;
+      winner_d = acc;
+    }
+  }
+  return winner;
+}
+
+using Double8 = double __attribute__((vector_size(64)));
+using Double4 = double __attribute__((vector_size(32)));
+using Double2 = double __attribute__((vector_size(16)));
+using Float2 = float __attribute__((vector_size(8)));
+
+__attribute__((target("default"))) int bounded_bmu(const float* codebook, const double* norms,
+                                                   int nodes, int dim, const float* x, double* lo) noexcept {
+  return bounded_bmu_kernel<Float4, Float2, Double2>(codebook, norms, nodes, dim, x, lo);
+}
+__attribute__((target("avx2"))) int bounded_bmu(const float* codebook, const double* norms,
+                                               int nodes, int dim, const float* x, double* lo) noexcept {
+  return bounded_bmu_kernel<Float8, Float4, Double4>(codebook, norms, nodes, dim, x, lo);
+}
+__attribute__((target("avx512f"))) int bounded_bmu(const float* codebook, const double* norms,
+                                                   int nodes, int dim, const float* x, double* lo) noexcept {
+  return bounded_bmu_kernel<Float16, Float8, Double8>(codebook, norms, nodes, dim, x, lo);
+}
+
 double decay(double start, double end, double fraction) { return start * std::pow(end / start, fraction); }
 
 }  // namespace
@@ -215,6 +387,7 @@ Som::Som(int width, int height, int dim) : width_(width), height_(height) {
     throw std::invalid_argument("Som: width, height and dim must be >= 1");
   }
   codebook_ = Codebook::Zero(width * height, dim);
+  refresh_norms();
 }
 
 void Som::set_codebook(const Codebook& codebook) {
@@ -222,9 +395,27 @@ void Som::set_codebook(const Codebook& codebook) {
     throw std::invalid_argument("Som::set_codebook: shape does not match the map");
   }
   codebook_ = codebook;
+  refresh_norms();
 }
 
 int Som::bmu(const float* x, int hint) const noexcept {
+  constexpr int kStackNodes = 1024;
+  const int n = nodes();
+  if (norms_.size() == static_cast<std::size_t>(n) && dim() <= kMaxBoundDims) {
+    int winner = -1;
+    if (n <= kStackNodes) {
+      double lo[kStackNodes];
+      winner = bounded_bmu(codebook_.data(), norms_.data(), n, dim(), x, lo);
+    } else {
+      std::vector<double> lo(static_cast<std::size_t>(n));
+      winner = bounded_bmu(codebook_.data(), norms_.data(), n, dim(), x, lo.data());
+    }
+    if (winner >= 0) return winner;
+  }
+  return exact_bmu(x, hint);
+}
+
+int Som::exact_bmu(const float* x, int hint) const noexcept {
   constexpr int kStackNodes = 1024;
   const int n = nodes();
   if (n <= kStackNodes) {
@@ -237,6 +428,23 @@ int Som::bmu(const float* x, int hint) const noexcept {
   float* block_min = dist.data() + n;
   const float best = squared_distances(codebook_.data(), n, dim(), x, hint, true, dist.data(), block_min);
   return first_index_of(dist.data(), block_min, n, best);
+}
+
+void Som::refresh_norms() {
+  const auto n = static_cast<std::size_t>(nodes());
+  norms_.assign(n, 0.0);
+  for (Eigen::Index d = 0; d < codebook_.cols(); ++d) {
+    for (std::size_t node = 0; node < n; ++node) {
+      const double c = codebook_(static_cast<Eigen::Index>(node), d);
+      norms_[node] += c * c;  // exact square; the sum's rounding is in the bounds
+    }
+  }
+  for (const double q : norms_) {
+    if (!(q < kHugeDistance)) {
+      norms_.clear();  // the exact kernel handles huge values, infinities and NaN
+      return;
+    }
+  }
 }
 
 double Som::grid_distance_sq(int a, int b) const noexcept {
@@ -257,6 +465,7 @@ void Som::init_from_samples(const Eigen::MatrixXf& data, std::mt19937_64& rng) {
     const Eigen::Index sample = order[static_cast<std::size_t>(node) % order.size()];
     codebook_.row(node) = data.col(sample).transpose();
   }
+  refresh_norms();
 }
 
 void Som::train(const Eigen::MatrixXf& data, const SomTraining& schedule, std::mt19937_64& rng,
@@ -267,12 +476,14 @@ void Som::train(const Eigen::MatrixXf& data, const SomTraining& schedule, std::m
   if (schedule.epochs < 1 || schedule.sigma_end <= 0.0 || schedule.eta_start <= 0.0 || schedule.eta_end <= 0.0) {
     throw std::invalid_argument("Som::train: epochs >= 1 and positive sigma/eta required");
   }
+  norms_.clear();  // the codebook changes with every sample: the exact search until the end
   if (schedule.batch) {
     train_batch(data, schedule, on_epoch);
   } else {
     train_online(data, schedule, rng, on_epoch);
   }
   codebook_ = (codebook_.array().abs() < kNegligibleWeight).select(0.0f, codebook_);
+  refresh_norms();
 }
 
 void Som::train_online(const Eigen::MatrixXf& data, const SomTraining& schedule, std::mt19937_64& rng,
@@ -472,6 +683,7 @@ Som Som::load(const std::filesystem::path& path, SomMeta* meta) {
       som.codebook_(static_cast<Eigen::Index>(node), static_cast<Eigen::Index>(d)) = row[d].get<float>();
     }
   }
+  som.refresh_norms();
   if (meta != nullptr) {
     try {
       meta->scenario = field("scenario").get<std::string>();

@@ -8,6 +8,7 @@
 #include <random>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace wmaze::learn {
 
@@ -57,8 +58,9 @@ class Som {
   void set_codebook(const Codebook& codebook);
 
   // The node whose codebook vector is nearest (Euclidean; ties to the lowest index). x has dim() entries.
-  // `hint` (a node, e.g. the previous BMU of a moving robot) changes only the speed: its block of nodes is searched
-  // first, so that the others can stop early once they cannot come nearer (docs/learning.md §1).
+  // Decided from bounds on every node's float distance over the dimensions where x is not 0; the float distances
+  // of the nodes the bounds leave, when more than one (docs/learning.md §1). `hint` (a node, e.g. the previous BMU
+  // of a moving robot) changes only the speed of the exact search that runs when the bounds cannot be used.
   [[nodiscard]] int bmu(const float* x, int hint = -1) const noexcept;
   [[nodiscard]] int bmu(const Eigen::VectorXf& x, int hint = -1) const noexcept { return bmu(x.data(), hint); }
 
@@ -86,10 +88,16 @@ class Som {
                     const std::function<void(int, int)>& on_epoch);
   void train_batch(const Eigen::MatrixXf& data, const SomTraining& schedule, const std::function<void(int, int)>& on_epoch);
   [[nodiscard]] double grid_distance_sq(int a, int b) const noexcept;
+  // The partial distance search over the float distances (the reference the bounds reproduce; used in training).
+  [[nodiscard]] int exact_bmu(const float* x, int hint) const noexcept;
+  // Recomputes norms_ after the codebook changed.
+  void refresh_norms();
 
   int width_;
   int height_;
   Codebook codebook_;
+  // Per node, sum of the squared weights in double (in dimension order); empty while training or when not finite.
+  std::vector<double> norms_;
 };
 
 }  // namespace wmaze::learn

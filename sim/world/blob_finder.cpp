@@ -91,7 +91,7 @@ void BlobFinder::scan(const Pose& pose, double cos_h, double sin_h, const Camera
   // to right is clockwise, i.e. decreasing index. The leftmost is the visible wall whose successor is not.
   int first = -1;
   for (int w = 0; w < n_walls && first < 0; ++w) {
-    if (visible[w] && !visible[(w + 1) % n_walls]) first = w;
+    if (visible[w] && !visible[w + 1 == n_walls ? 0 : w + 1]) first = w;  // no integer division in the hot path
   }
   if (first < 0) {  // every wall in view (only possible for few walls): the one holding the left edge
     double best_u = 0.0;
@@ -105,11 +105,9 @@ void BlobFinder::scan(const Pose& pose, double cos_h, double sin_h, const Camera
       }
     }
   }
-  int order[kMaxWalls];
-  for (int k = 0; k < n_visible; ++k) order[k] = (first - k + n_walls) % n_walls;
-  const int n_views = n_visible;
-  for (int k = 0; k < n_views; ++k) {
-    const WallView& v = views[order[k]];
+  int w_view = first;
+  for (int k = 0; k < n_visible; ++k, w_view = w_view == 0 ? n_walls - 1 : w_view - 1) {
+    const WallView& v = views[w_view];
     const WallGeo& g = walls_[static_cast<std::size_t>(v.wall)];
     for (int i = g.first_panel + g.panel_count - 1; i >= g.first_panel; --i) {  // leftmost first
       const PanelGeo& q = panels_[static_cast<std::size_t>(i)];

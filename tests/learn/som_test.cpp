@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -131,6 +132,49 @@ TEST(Som, bmu_with_any_hint_is_the_sequential_float_minimum_ties_included) {
                                nodes + 5}) {
           ASSERT_EQ(som.bmu(x, hint), expected) << nodes << " nodes, dim " << dim << ", hint " << hint;
         }
+      }
+    }
+  }
+}
+
+// Nodes one ulp apart, inputs on a node or between two, and the same maps scaled into the subnormal range and up
+// to where the bounds give way to the exact search: the BMU is still the first index of the float minimum.
+TEST(Som, bmu_is_the_sequential_float_minimum_in_near_ties_and_at_any_scale) {
+  std::mt19937_64 gen(29);
+  const int shapes[][2] = {{5, 3}, {8, 8}, {20, 20}};
+  for (const auto& shape : shapes) {
+    for (const float scale : {1.0F, 0x1p-140F, 0x1p-70F, 1e7F, 1e15F}) {
+      constexpr int kDim = 54;
+      Som som(shape[0], shape[1], kDim);
+      const int nodes = som.nodes();
+      Som::Codebook cb(nodes, kDim);
+      for (int n = 0; n < nodes; ++n) {
+        const bool near = n > 0 && uniform_index(gen, 2) == 0;
+        const int from = near ? static_cast<int>(uniform_index(gen, static_cast<std::uint64_t>(n))) : n;
+        for (int k = 0; k < kDim; ++k) {
+          cb(n, k) = near ? cb(from, k)
+                          : scale * (uniform_index(gen, 5) == 0 ? static_cast<float>(uniform_index(gen, 121)) : 0.0F);
+        }
+        if (near) {  // one component one ulp up or down (or a 0 made the smallest positive float)
+          const auto k = static_cast<Eigen::Index>(uniform_index(gen, kDim));
+          cb(n, k) = std::nextafter(cb(n, k), uniform_index(gen, 2) == 0 ? 1e38F : -1e38F);
+        }
+      }
+      som.set_codebook(cb);
+      for (int t = 0; t < 200; ++t) {
+        Eigen::VectorXf x(kDim);
+        const auto a = static_cast<Eigen::Index>(uniform_index(gen, static_cast<std::uint64_t>(nodes)));
+        const auto b = static_cast<Eigen::Index>(uniform_index(gen, static_cast<std::uint64_t>(nodes)));
+        if (t % 3 == 0) {
+          x = cb.row(a).transpose();
+        } else if (t % 3 == 1) {
+          x = (0.5F * (cb.row(a) + cb.row(b))).transpose();
+        } else {
+          for (int k = 0; k < kDim; ++k) {
+            x[k] = uniform_index(gen, 5) == 0 ? scale * static_cast<float>(uniform_index(gen, 121)) : 0.0F;
+          }
+        }
+        ASSERT_EQ(som.bmu(x), sequential_bmu(som, x)) << nodes << " nodes, scale " << scale << ", input " << t;
       }
     }
   }

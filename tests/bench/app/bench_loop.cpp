@@ -57,6 +57,49 @@ void loop(benchmark::State& state) {
 }
 BENCHMARK(loop)->Arg(4)->Arg(8)->Arg(12)->Arg(20)->Arg(32)->Unit(benchmark::kMicrosecond);
 
+// The loop's parts on their own, over the poses and perceptions of 400 recorded training episodes (as `loop`): 0 the
+// perception at each pose, 1 the BMU of each perception (with the previous node as the hint, as the loop passes it).
+void loop_part(benchmark::State& state) {
+  const world::Scenario s = world::load_scenario(WMAZE_SOURCE_DIR "/scenarios/sim.toml");
+  const int side = static_cast<int>(state.range(1));
+  const learn::Som som = make_som(s, side);
+  const experiment::StateFunction state_of(som);
+  app::SimRobot robot(s, 1);
+  learn::CriticParams p;
+  p.states = som.nodes();
+  learn::WmtkLearner learner(p, learn::RewardFunction{}, learn::RandomStream::mt(5));
+  Eigen::VectorXf perception(robot.perception_size());
+  std::vector<experiment::Pose> poses;
+  for (std::size_t e = 0; e < 400; ++e) {
+    const world::Pose& st = s.starts[e % s.starts.size()];
+    (void)experiment::run_episode(robot, state_of, learner, {st.x_m, st.y_m, st.heading_rad}, s.max_moves,
+                                  perception, &poses);
+  }
+  const int dim = s.perception_size();
+  std::vector<float> inputs(poses.size() * static_cast<std::size_t>(dim));
+  world::World w(s, 1);
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    w.place({poses[i].x_m, poses[i].y_m, poses[i].heading_rad});
+    w.perceive(inputs.data() + i * static_cast<std::size_t>(dim));
+  }
+  const bool perceive = state.range(0) == 0;
+  std::size_t i = 0;
+  int node = -1;
+  for (auto _ : state) {
+    if (perceive) {
+      w.place({poses[i].x_m, poses[i].y_m, poses[i].heading_rad});
+      w.perceive(inputs.data() + i * static_cast<std::size_t>(dim));
+    } else {
+      node = som.bmu(inputs.data() + i * static_cast<std::size_t>(dim), node);
+      benchmark::DoNotOptimize(node);
+    }
+    i = i + 1 == poses.size() ? 0 : i + 1;
+  }
+  state.SetLabel(perceive ? "perceive" : "bmu");
+  state.counters["per_s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(loop_part)->Args({0, 8})->Args({1, 8})->Args({1, 20})->Unit(benchmark::kNanosecond);
+
 // The models of docs/models.md in the same loop, 8 x 8 SOM, with run_options' defaults: 0 fmd-ac, 1 fmd-coord,
 // 2 sr over SOM nodes, 3 sr over 16 x 20 place cells.
 void loop_models(benchmark::State& state) {

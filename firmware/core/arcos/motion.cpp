@@ -2,6 +2,7 @@
 #include "firmware/core/arcos/motion.hpp"
 
 #include <cmath>
+#include <numbers>
 
 namespace wmaze::firmware::arcos {
 namespace {
@@ -29,7 +30,7 @@ float wrap_deg(float deg) {
 void Motion::set_velocity(float v_mm_s) {
   if (trans_mode_ == TransMode::kWheels) {
     v_ = (left_ + right_) * 0.5f;
-    w_ = (right_ - left_) * 0.5f * params_->diff_conv * 180.0f / kPi;
+    w_ = (right_ - left_) * 0.5f * params_->diff_conv * 180.0f / std::numbers::pi_v<float>;
     w_set_ = 0.0f;
     rot_mode_ = RotMode::kVelocity;
   }
@@ -40,7 +41,7 @@ void Motion::set_velocity(float v_mm_s) {
 void Motion::set_rot_velocity(float w_deg_s) {
   if (trans_mode_ == TransMode::kWheels) {
     v_ = (left_ + right_) * 0.5f;
-    w_ = (right_ - left_) * 0.5f * params_->diff_conv * 180.0f / kPi;
+    w_ = (right_ - left_) * 0.5f * params_->diff_conv * 180.0f / std::numbers::pi_v<float>;
     v_set_ = 0.0f;
     trans_mode_ = TransMode::kVelocity;
   }
@@ -51,7 +52,7 @@ void Motion::set_rot_velocity(float w_deg_s) {
 void Motion::set_wheels(float left_mm_s, float right_mm_s) {
   if (trans_mode_ != TransMode::kWheels) {
     // Continue from the wheel speeds the (v, w) profile was producing.
-    const float half_diff = w_ * kPi / 180.0f / params_->diff_conv;
+    const float half_diff = w_ * std::numbers::pi_v<float> / 180.0f / params_->diff_conv;
     left_ = v_ - half_diff;
     right_ = v_ + half_diff;
   }
@@ -150,7 +151,7 @@ hal::WheelSpeeds Motion::step(float dt_s, const PoseFeedback& pose) {
 
   v_ = ramp(v_, v_target, p.trans_accel_mm_s2, p.trans_decel_mm_s2, dt_s);
   w_ = ramp(w_, w_target, p.rot_accel_deg_s2, p.rot_decel_deg_s2, dt_s);
-  const float half_diff = w_ * kPi / 180.0f / p.diff_conv;
+  const float half_diff = w_ * std::numbers::pi_v<float> / 180.0f / p.diff_conv;
   return {to_wheel(v_ - half_diff), to_wheel(v_ + half_diff)};
 }
 

@@ -2,14 +2,15 @@
 #include "firmware/core/arcos/odometry.hpp"
 
 #include <cmath>
+#include <numbers>
 
 namespace wmaze::firmware::arcos {
 namespace {
 
 
 float wrap_rad(float rad) {
-  while (rad > kPi) rad -= 2.0f * kPi;
-  while (rad <= -kPi) rad += 2.0f * kPi;
+  while (rad > std::numbers::pi_v<float>) rad -= 2.0f * std::numbers::pi_v<float>;
+  while (rad <= -std::numbers::pi_v<float>) rad += 2.0f * std::numbers::pi_v<float>;
   return rad;
 }
 
@@ -48,14 +49,14 @@ void Odometry::reset_pose() {
   th_rad_ = 0.0f;
 }
 
-float Odometry::heading_deg() const { return th_rad_ * 180.0f / kPi; }
+float Odometry::heading_deg() const { return th_rad_ * 180.0f / std::numbers::pi_v<float>; }
 
 std::uint16_t Odometry::x_arcos() const { return wrap15(x_mm_); }
 std::uint16_t Odometry::y_arcos() const { return wrap15(y_mm_); }
 std::int16_t Odometry::th_arcos() const { return angle_to_arcos(th_rad_); }
 
 std::int16_t Odometry::angle_to_arcos(float rad) {
-  auto units = static_cast<std::int32_t>(std::lround(wrap_rad(rad) * 4096.0f / (2.0f * kPi)));
+  auto units = static_cast<std::int32_t>(std::lround(wrap_rad(rad) * 4096.0f / (2.0f * std::numbers::pi_v<float>)));
   if (units >= 2048) units -= 4096;
   if (units < -2048) units += 4096;
   return static_cast<std::int16_t>(units);

@@ -2,11 +2,8 @@
 #pragma once
 
 #include <cstdint>
-#include <numbers>
 
 namespace wmaze::firmware::arcos {
-
-inline constexpr float kPi = std::numbers::pi_v<float>;  // the one pi of the ARCOS core
 
 struct Params {
   // Absolute maxima ("Top" values of the real P3DX-SH CONFIG sample, docs/arcos.md §4.2).

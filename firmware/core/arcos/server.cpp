@@ -2,6 +2,7 @@
 #include "firmware/core/arcos/server.hpp"
 
 #include <cmath>
+#include <numbers>
 
 #include "wmaze/protocol/commands.hpp"
 #include "wmaze/protocol/config_packet.hpp"
@@ -212,7 +213,7 @@ void Server::send_sip(std::uint32_t now_ms, const hal::DriveStatus& status) {
   std::uint16_t stall_bumpers = static_cast<std::uint16_t>((status.rear_bumpers & 0x7F) << 1 | (status.front_bumpers & 0x7F) << 9);
   if (status.left_stalled || stalled) stall_bumpers |= 0x0001;
   if (status.right_stalled || stalled) stall_bumpers |= 0x0100;
-  const float rot_deg_s = 0.5f * (right_mm_s - left_mm_s) * params_.diff_conv * 180.0f / kPi;
+  const float rot_deg_s = 0.5f * (right_mm_s - left_mm_s) * params_.diff_conv * 180.0f / std::numbers::pi_v<float>;
 
   protocol::StandardSip sip;
   sip.moving = motion_.moving();
@@ -224,7 +225,7 @@ void Server::send_sip(std::uint32_t now_ms, const hal::DriveStatus& status) {
   sip.battery = status.battery_dv;
   sip.stall_bumpers = stall_bumpers;
   sip.control = motion_.rot_mode() == Motion::RotMode::kHeading
-                    ? Odometry::angle_to_arcos(motion_.heading_goal_deg() * kPi / 180.0f)
+                    ? Odometry::angle_to_arcos(motion_.heading_goal_deg() * std::numbers::pi_v<float> / 180.0f)
                     : odometry_.th_arcos();
   sip.flags = (motors_enabled_ ? 1 : 0) | (sonar_.enabled_arrays() & 0x0F) << 1;
   sip.compass = 0;  // none fitted

@@ -17,6 +17,7 @@ namespace wmaze::firmware::cortex_m {
 template <typename Device, std::size_t RxBytes, std::size_t TxBytes>
 class BufferedUart final : public hal::Uart {
  public:
+  using Registers = Device;
   constexpr BufferedUart() = default;
 
   void on_irq() {

@@ -2,22 +2,10 @@
 #include <cstdint>
 
 #include "firmware/ports/board.hpp"
+#include "firmware/ports/cortex_m/board_start.hpp"
 #include "firmware/ports/cortex_m/buffered_uart.hpp"
 #include "firmware/ports/cortex_m/cortex_m.hpp"
 #include "firmware/ports/cortex_m/systick_clock.hpp"
-
-#ifndef WMAZE_UART0_RX_BYTES
-#define WMAZE_UART0_RX_BYTES 128
-#endif
-#ifndef WMAZE_UART0_TX_BYTES
-#define WMAZE_UART0_TX_BYTES 256
-#endif
-#ifndef WMAZE_UART1_RX_BYTES
-#define WMAZE_UART1_RX_BYTES 128
-#endif
-#ifndef WMAZE_UART1_TX_BYTES
-#define WMAZE_UART1_TX_BYTES 64
-#endif
 
 namespace wmaze::firmware::board {
 namespace {
@@ -104,16 +92,7 @@ void init() {
   reg(kGpioA + kGpioDen) |= 0x3u;
   reg(kGpioD + kGpioAfsel) |= 0xCu;
   reg(kGpioD + kGpioDen) |= 0xCu;
-  Uart0::setup();
-  Uart1::setup();
-  cortex_m::nvic_enable(kUart0Irq);
-  cortex_m::nvic_enable(kUart1Irq);
-  cortex_m::systick_start(kCoreHz);
-  // Bytes may have arrived before the interrupts were on (a simulator that talks first): take them now, or a
-  // held byte with its interrupt already acknowledged would block the receiver for good.
-  uart0.on_irq();
-  uart1.on_irq();
-  cortex_m::enable_irq();
+  cortex_m::start_uarts(uart0, kUart0Irq, uart1, kUart1Irq, kCoreHz);
 }
 
 hal::Uart& client_uart() { return uart0; }
@@ -124,9 +103,6 @@ const char* name() { return "lm3s6965"; }
 }  // namespace wmaze::firmware::board
 
 extern "C" {
-[[noreturn]] void Reset_Handler();
-[[noreturn]] void Default_Handler();
-extern std::uint32_t _estack;
 void SysTick_Handler() { wmaze::firmware::board::systick_clock.on_tick(); }
 void UART0_Handler() { wmaze::firmware::board::uart0.on_irq(); }
 void UART1_Handler() { wmaze::firmware::board::uart1.on_irq(); }
@@ -135,21 +111,7 @@ void UART1_Handler() { wmaze::firmware::board::uart1.on_irq(); }
 [[gnu::weak]] void ADC0Seq0_Handler() { Default_Handler(); }
 }
 
-namespace {
-using Handler = void (*)();
-struct VectorTable {
-  void* stack;
-  Handler core[15];
-  Handler irq[15];
-};
-}  // namespace
-
 // Core exceptions, then device IRQs 0-14 (GPIO A-E 0-4, UART0 5, UART1 6, ADC0 sequencer 0 14).
-[[gnu::section(".vectors"), gnu::used]] const VectorTable kVectors = {
-    &_estack,
-    {Reset_Handler, Default_Handler, Default_Handler, Default_Handler, Default_Handler, Default_Handler, nullptr, nullptr,
-     nullptr, nullptr, Default_Handler, Default_Handler, nullptr, Default_Handler, SysTick_Handler},
-    {Default_Handler, Default_Handler, Default_Handler, GPIOPortD_Handler, Default_Handler, UART0_Handler, UART1_Handler,
-     Default_Handler, Default_Handler, Default_Handler, Default_Handler, Default_Handler, Default_Handler, Default_Handler,
-     ADC0Seq0_Handler},
-};
+[[gnu::section(".vectors"), gnu::used]] constinit const wmaze::firmware::cortex_m::VectorTable<15> kVectors =
+    wmaze::firmware::cortex_m::vector_table<15>(
+        {{3, GPIOPortD_Handler}, {5, UART0_Handler}, {6, UART1_Handler}, {14, ADC0Seq0_Handler}});

@@ -2,22 +2,10 @@
 #include <cstdint>
 
 #include "firmware/ports/board.hpp"
+#include "firmware/ports/cortex_m/board_start.hpp"
 #include "firmware/ports/cortex_m/buffered_uart.hpp"
 #include "firmware/ports/cortex_m/cortex_m.hpp"
 #include "firmware/ports/cortex_m/systick_clock.hpp"
-
-#ifndef WMAZE_UART0_RX_BYTES
-#define WMAZE_UART0_RX_BYTES 128
-#endif
-#ifndef WMAZE_UART0_TX_BYTES
-#define WMAZE_UART0_TX_BYTES 256
-#endif
-#ifndef WMAZE_UART1_RX_BYTES
-#define WMAZE_UART1_RX_BYTES 128
-#endif
-#ifndef WMAZE_UART1_TX_BYTES
-#define WMAZE_UART1_TX_BYTES 64
-#endif
 
 namespace wmaze::firmware::board {
 namespace {
@@ -80,16 +68,7 @@ void init() {
   // PA9 = USART1 TX, PA2 = USART2 TX: alternate push-pull 50 MHz; PA10, PA3 = RX: floating inputs.
   reg(kGpioACrh) = (reg(kGpioACrh) & ~0xFF0u) | 0x4B0u;
   reg(kGpioACrl) = (reg(kGpioACrl) & ~0xFF00u) | 0x4B00u;
-  Usart1::setup();
-  Usart2::setup();
-  cortex_m::nvic_enable(kUsart1Irq);
-  cortex_m::nvic_enable(kUsart2Irq);
-  cortex_m::systick_start(kCoreHz);
-  // Bytes may have arrived before the interrupts were on (a simulator that talks first): take them now, or a
-  // held byte with its interrupt already acknowledged would block the receiver for good.
-  uart0.on_irq();
-  uart1.on_irq();
-  cortex_m::enable_irq();
+  cortex_m::start_uarts(uart0, kUsart1Irq, uart1, kUsart2Irq, kCoreHz);
 }
 
 hal::Uart& client_uart() { return uart0; }
@@ -100,33 +79,11 @@ const char* name() { return "stm32f1"; }
 }  // namespace wmaze::firmware::board
 
 extern "C" {
-[[noreturn]] void Reset_Handler();
-[[noreturn]] void Default_Handler();
-extern std::uint32_t _estack;
 void SysTick_Handler() { wmaze::firmware::board::systick_clock.on_tick(); }
 void USART1_IRQHandler() { wmaze::firmware::board::uart0.on_irq(); }
 void USART2_IRQHandler() { wmaze::firmware::board::uart1.on_irq(); }
 }
 
-namespace {
-using Handler = void (*)();
-struct VectorTable {
-  void* stack;
-  Handler core[15];
-  Handler irq[39];
-};
-
-constexpr VectorTable make_vectors() {
-  VectorTable v{&_estack,
-                {Reset_Handler, Default_Handler, Default_Handler, Default_Handler, Default_Handler, Default_Handler, nullptr,
-                 nullptr, nullptr, nullptr, Default_Handler, Default_Handler, nullptr, Default_Handler, SysTick_Handler},
-                {}};
-  for (auto& h : v.irq) h = Default_Handler;
-  v.irq[37] = USART1_IRQHandler;
-  v.irq[38] = USART2_IRQHandler;
-  return v;
-}
-}  // namespace
-
 // Core exceptions, then device IRQs 0-38 (USART1 = 37, USART2 = 38); the image enables no other interrupt.
-[[gnu::section(".vectors"), gnu::used]] const VectorTable kVectors = make_vectors();
+[[gnu::section(".vectors"), gnu::used]] constinit const wmaze::firmware::cortex_m::VectorTable<39> kVectors =
+    wmaze::firmware::cortex_m::vector_table<39>({{37, USART1_IRQHandler}, {38, USART2_IRQHandler}});

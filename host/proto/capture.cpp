@@ -29,4 +29,17 @@ void CaptureDecoder::on_event(const protocol::DecoderEvent& e) {
   offset_ += n;
 }
 
+Json counters_json(const protocol::DecoderCounters& c) {
+  Json s;
+  s["frames"] = c.frames;
+  s["frame_bytes"] = c.frame_bytes;
+  Json rejected = Json::object();
+  for (std::size_t i = 0; i < protocol::kRejectCauseCount; ++i) {
+    const auto cause = static_cast<protocol::RejectCause>(i);
+    rejected[protocol::reject_cause_name(cause)] = {{"spans", c.spans(cause)}, {"bytes", c.bytes(cause)}};
+  }
+  s["rejected"] = std::move(rejected);
+  return s;
+}
+
 }  // namespace wmaze::proto

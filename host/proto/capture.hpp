@@ -35,4 +35,7 @@ class CaptureDecoder {
   std::size_t events_ = 0;
 };
 
+// A decoder's counters as {"frames", "frame_bytes", "rejected": {cause: {"spans", "bytes"}}}.
+Json counters_json(const protocol::DecoderCounters& c);
+
 }  // namespace wmaze::proto

@@ -1143,6 +1143,11 @@ class Runner {
                (late ? " (answered after a frame of zero bytes completed it, " + ms(*late) + " after the command)" : ""));
   }
 
+  // Which of the streams the first session turned on (so a new session can be seen to reset them).
+  struct FirstSessionStreams {
+    bool encoder = false, io = false, simstat = false;
+  };
+
   // CLOSE: the stream stops and the target is back in its wait state (SYNC0 echoed). Then a new session must not
   // inherit anything of the old one (docs/arcos.md §2.1 item 6).
   void check_close_and_reconnect() {
@@ -1153,67 +1158,88 @@ class Runner {
         skip(id, id, k, "not run: " + skipped_all_);
       return;
     }
-    // What the first session leaves behind.
-    bool enc_on = false, io_on = false, sim_on = false;
+    const FirstSessionStreams streams = leave_first_session_state();
+    std::string sync_seen;
+    const bool synced = check_close(k, sync_seen);
+    std::string open_seen;
+    double first = 0.0;
+    const bool reopened = synced && open_session(open_seen, first);
+    const std::string no_session = reopened ? "" : "no new session: " + (synced ? open_seen : sync_seen);
+    if (ir_) {
+      check_ir_reset(no_session);
+      return;
+    }
+    const std::size_t from = mark();
+    if (reopened) wait_status(from, 10, scaled(cycle_ms() * 14) + milliseconds(500));
+    check_streams_reset(from, streams, no_session);
+    check_parameters_reset(from, no_session);
+  }
+
+  // What the first session leaves behind: the IR board's settings changed, or the Pioneer's streams on, sonar off
+  // and the working speeds halved.
+  FirstSessionStreams leave_first_session_state() {
+    FirstSessionStreams on;
     if (ir_) {
       ir_change_settings();
-    } else {
-      probe_.send_int(cmd::kEncoder, 2);
-      probe_.send_int(cmd::kIoRequest, 2);
-      if (simulator_) probe_.send_int(cmd::kSimStat, 2);
-      probe_.send_int(cmd::kSonar, 0);
-      probe_.send_int(cmd::kSetV, static_cast<std::int32_t>(trans_max() / 2));
-      probe_.send_int(cmd::kSetRv, static_cast<std::int32_t>(rot_max() / 2));
-      const std::size_t from = mark();
-      wait_status(from, 4, scaled(cycle_ms() * 8) + milliseconds(500));
-      enc_on = count_id(from, kEncoderPac) > 0;
-      io_on = count_id(from, kIoPac) > 0;
-      sim_on = count_id(from, kSimStatPac) > 0;
+      return on;
     }
+    probe_.send_int(cmd::kEncoder, 2);
+    probe_.send_int(cmd::kIoRequest, 2);
+    if (simulator_) probe_.send_int(cmd::kSimStat, 2);
+    probe_.send_int(cmd::kSonar, 0);
+    probe_.send_int(cmd::kSetV, static_cast<std::int32_t>(trans_max() / 2));
+    probe_.send_int(cmd::kSetRv, static_cast<std::int32_t>(rot_max() / 2));
+    const std::size_t from = mark();
+    wait_status(from, 4, scaled(cycle_ms() * 8) + milliseconds(500));
+    on.encoder = count_id(from, kEncoderPac) > 0;
+    on.io = count_id(from, kIoPac) > 0;
+    on.simstat = count_id(from, kSimStatPac) > 0;
+    return on;
+  }
 
+  // CLOSE 1, then silence and a new handshake; true when the handshake was answered (else sync_seen says why).
+  bool check_close(CheckKind k, std::string& sync_seen) {
     auto r = start("close", "CLOSE", k,
                    "CLOSE 1: no more status packets after the one in flight, and the target back in its wait state "
                    "(a new SYNC0/1/2 handshake answered)",
                    "silence watched for 500 ms after a 150 ms grace");
     probe_.send_int(cmd::kClose, 1);
     probe_.pause(scaled(100) + milliseconds(50));
-    std::size_t from = mark();
+    const std::size_t from = mark();
     probe_.pause(scaled(500));
     const std::size_t after = count_status(from);
-    std::string sync_seen;
     int attempts = 0;
     const bool synced = sync(sync_seen, attempts);
     std::string seen = std::to_string(after) + " status packets after CLOSE; " +
                        (synced ? "handshake answered again" : "no new handshake: " + sync_seen);
     record(r, after == 0 && synced ? CheckStatus::kPass : CheckStatus::kFail, seen);
-    std::string open_seen;
-    double first = 0.0;
-    const bool reopened = synced && open_session(open_seen, first);
-    if (ir_) {
-      check_ir_reset(reopened ? "" : "no new session: " + (synced ? open_seen : sync_seen));
-      return;
-    }
-    const std::string no_session = reopened ? "" : "no new session: " + (synced ? open_seen : sync_seen);
-    from = mark();
-    if (reopened) wait_status(from, 10, scaled(cycle_ms() * 14) + milliseconds(500));
+    return synced;
+  }
+
+  // The new session's first 10 SIPs (from `from`) carry none of the streams the old session had on.
+  void check_streams_reset(std::size_t from, const FirstSessionStreams& was_on, const std::string& no_session) {
     const std::size_t sips_seen = count_status(from);
     auto stream_reset = [&](const std::string& id, const std::string& title, CheckKind kind, std::uint8_t pac,
-                            const std::string& what, bool was_on) {
+                            const std::string& what, bool on) {
       auto rr = start(id, title, kind, "after CLOSE and a new OPEN no " + what + " unless asked again (the old session's "
                                        "stream was on)", "watched for 10 SIPs");
       if (!no_session.empty()) return record(rr, CheckStatus::kSkip, no_session);
-      if (!was_on) return record(rr, CheckStatus::kSkip, "the stream could not be turned on in the first session");
+      if (!on) return record(rr, CheckStatus::kSkip, "the stream could not be turned on in the first session");
       const std::size_t n = count_id(from, pac);
       record(rr, n == 0 ? CheckStatus::kPass : CheckStatus::kFail,
              std::to_string(n) + " " + what + " in " + std::to_string(sips_seen) + " SIPs of the new session");
     };
-    stream_reset("reconnect_encoder_stream", "ENCODER stream reset by a new session", CheckKind::kArcos, kEncoderPac, "ENCODERpac", enc_on);
-    stream_reset("reconnect_io_stream", "IOREQUEST stream reset by a new session", CheckKind::kArcos, kIoPac, "IOpac", io_on);
+    stream_reset("reconnect_encoder_stream", "ENCODER stream reset by a new session", CheckKind::kArcos, kEncoderPac, "ENCODERpac", was_on.encoder);
+    stream_reset("reconnect_io_stream", "IOREQUEST stream reset by a new session", CheckKind::kArcos, kIoPac, "IOpac", was_on.io);
     if (simulator_) {
-      stream_reset("reconnect_simstat_stream", "SIMSTAT stream reset by a new session", CheckKind::kSimulator, kSimStatPac, "SIMSTAT", sim_on);
+      stream_reset("reconnect_simstat_stream", "SIMSTAT stream reset by a new session", CheckKind::kSimulator, kSimStatPac, "SIMSTAT", was_on.simstat);
     } else {
       skip("reconnect_simstat_stream", "SIMSTAT stream reset by a new session", CheckKind::kSimulator, "not a simulator (no SIMSTAT)");
     }
+  }
+
+  // The new session's CONFIG shows the first session's working speeds; its SIPs show sonar on, motors disabled.
+  void check_parameters_reset(std::size_t from, const std::string& no_session) {
     auto rp = start("reconnect_parameters", "Parameters reset by a new session", CheckKind::kArcos,
                     "after SONAR 0, SETV and SETRV to half and CLOSE, the new session's CONFIG shows the first "
                     "session's working speeds again, the SIPs show sonar on and the motors disabled");

@@ -156,103 +156,121 @@ std::vector<std::uint8_t> encode_command_words(const std::string& name, const st
   return finish(std::move(buf), n, what);
 }
 
+namespace {
+
+using Bytes = std::span<std::uint8_t>;
+
+// SIP words: the table fields, plus moving=0|1 and sonar=NUM:RANGE,NUM:RANGE...; optional fields up to the last one
+// given.
+std::size_t encode_sip_words(const std::vector<std::string>& words, const std::string& name, Bytes buf) {
+  wp::StandardSip sip;
+  std::ptrdiff_t last_optional = -1;
+  for (const auto& w : words) {
+    const auto [k, v] = split_kv(w, name);
+    if (k == "moving") {
+      sip.moving = parse_integer(v, "SIP moving") != 0;
+    } else if (k == "sonar") {
+      std::size_t pos = 0;
+      while (pos < v.size()) {
+        const std::size_t comma = std::min(v.find(',', pos), v.size());
+        const std::string pair = v.substr(pos, comma - pos);
+        const auto colon = pair.find(':');
+        if (colon == std::string::npos) throw UsageError("SIP sonar: expected NUM:RANGE, got '" + pair + "'");
+        if (sip.sonar_count == wp::kMaxSonarReadings) throw UsageError("SIP sonar: too many readings");
+        const auto num = parse_integer(pair.substr(0, colon), "SIP sonar number");
+        const auto range = parse_integer(pair.substr(colon + 1), "SIP sonar range");
+        if (num < 0 || num > 255 || range < 0 || range > 65535) throw UsageError("SIP sonar: '" + pair + "' out of range");
+        sip.sonar[sip.sonar_count++] = {static_cast<std::uint8_t>(num), static_cast<std::uint16_t>(range)};
+        pos = comma + 1;
+      }
+    } else {
+      std::ptrdiff_t ignored = -1;
+      bool done = false;
+      for (auto table : {std::span<const wp::Field<wp::StandardSip>>(wp::kSipHeadFields),
+                         std::span<const wp::Field<wp::StandardSip>>(wp::kSipRequiredTailFields)}) {
+        if (std::any_of(table.begin(), table.end(), [&](const auto& f) { return k == f.name; })) {
+          set_field<wp::StandardSip>(table, sip, k, v, name, ignored);
+          done = true;
+        }
+      }
+      if (!done) set_field<wp::StandardSip>(wp::kSipOptionalFields, sip, k, v, name, last_optional);
+    }
+  }
+  sip.optional_fields = static_cast<std::size_t>(last_optional + 1);
+  return wp::encode_sip(sip, buf);
+}
+
+std::size_t encode_simstat_words(const std::vector<std::string>& words, const std::string& name, Bytes buf) {
+  wp::SimStat s;
+  const auto last = set_fields<wp::SimStat>(wp::kSimStatFields, s, words, name);
+  s.fields_present = std::max(wp::kSimStatRequiredFields, static_cast<std::size_t>(last + 1));
+  return wp::encode_simstat(s, buf);
+}
+
+std::size_t encode_seraux_words(const std::vector<std::string>& words, const std::string& name, Bytes buf) {
+  wp::SerAuxPacket s;
+  for (const auto& w : words) {
+    const auto [k, v] = split_kv(w, name);
+    if (k == "port") {
+      s.port = static_cast<std::uint8_t>(parse_integer(v, "SERAUX port"));
+      if (wp::seraux_id(s.port) == 0) throw UsageError("SERAUX port: " + v + " is not 1, 2 or 3");
+    } else if (k == "data") {
+      const auto bytes = parse_hex({v}, "SERAUX data");
+      if (bytes.size() > s.data.size()) throw UsageError("SERAUX data: too long");
+      std::copy(bytes.begin(), bytes.end(), s.data.begin());
+      s.length = bytes.size();
+    } else {
+      throw UsageError("SERAUX: no field named '" + k + "' (port, data)");
+    }
+  }
+  return wp::encode_seraux(s, buf);
+}
+
+// A packet whose words are exactly its field table's name=value pairs.
+template <typename M, const auto& kFields, std::size_t (*kEncode)(const M&, Bytes) noexcept>
+std::size_t encode_table_words(const std::vector<std::string>& words, const std::string& name, Bytes buf) {
+  M m;
+  set_fields<M>(kFields, m, words, name);
+  return kEncode(m, buf);
+}
+
+struct RobotPacket {
+  const char* name;
+  std::size_t (*encode)(const std::vector<std::string>& words, const std::string& name, Bytes buf);
+};
+
+// The robot packets `encode --from robot` knows, in the order the help and the error list them.
+constexpr RobotPacket kRobotPackets[] = {
+    {"SIP", encode_sip_words},
+    {"CONFIG", encode_table_words<wp::ConfigPacket, wp::kConfigFields, wp::encode_config>},
+    {"SYNC2", encode_table_words<wp::Sync2Reply, wp::kSync2ReplyFields, wp::encode_sync2_reply>},
+    {"ENCODER", encode_table_words<wp::EncoderPacket, wp::kEncoderFields, wp::encode_encoder>},
+    {"SIMSTAT", encode_simstat_words},
+    {"SERAUX", encode_seraux_words},
+    {"IRSTATUS", encode_table_words<wp::IrStatus, wp::kIrStatusFields, wp::encode_ir_status>},
+    {"IRPLATFORM", encode_table_words<wp::IrPlatform, wp::kIrPlatformFields, wp::encode_ir_platform>},
+    {"IRCONFIG", encode_table_words<wp::IrConfig, wp::kIrConfigFields, wp::encode_ir_config>},
+};
+
+}  // namespace
+
 std::vector<std::string> robot_packet_names() {
-  return {"SIP", "CONFIG", "SYNC2", "ENCODER", "SIMSTAT", "SERAUX", "IRSTATUS", "IRPLATFORM", "IRCONFIG"};
+  std::vector<std::string> names;
+  for (const RobotPacket& p : kRobotPackets) names.emplace_back(p.name);
+  return names;
 }
 
 std::vector<std::uint8_t> encode_robot_words(const std::string& raw_name, const std::vector<std::string>& words) {
   const std::string name = upper(raw_name);
-  std::vector<std::uint8_t> buf(wp::kMaxFrameBytes);
-  std::size_t n = 0;
-  if (name == "SIP") {
-    // Extra words: moving=0|1, sonar=NUM:RANGE,NUM:RANGE...; optional fields up to the last one given.
-    wp::StandardSip sip;
-    std::vector<std::string> table_words;
-    std::ptrdiff_t last_optional = -1;
-    for (const auto& w : words) {
-      const auto [k, v] = split_kv(w, name);
-      if (k == "moving") {
-        sip.moving = parse_integer(v, "SIP moving") != 0;
-      } else if (k == "sonar") {
-        std::size_t pos = 0;
-        while (pos < v.size()) {
-          const std::size_t comma = std::min(v.find(',', pos), v.size());
-          const std::string pair = v.substr(pos, comma - pos);
-          const auto colon = pair.find(':');
-          if (colon == std::string::npos) throw UsageError("SIP sonar: expected NUM:RANGE, got '" + pair + "'");
-          if (sip.sonar_count == wp::kMaxSonarReadings) throw UsageError("SIP sonar: too many readings");
-          const auto num = parse_integer(pair.substr(0, colon), "SIP sonar number");
-          const auto range = parse_integer(pair.substr(colon + 1), "SIP sonar range");
-          if (num < 0 || num > 255 || range < 0 || range > 65535) throw UsageError("SIP sonar: '" + pair + "' out of range");
-          sip.sonar[sip.sonar_count++] = {static_cast<std::uint8_t>(num), static_cast<std::uint16_t>(range)};
-          pos = comma + 1;
-        }
-      } else {
-        std::ptrdiff_t ignored = -1;
-        bool done = false;
-        for (auto table : {std::span<const wp::Field<wp::StandardSip>>(wp::kSipHeadFields),
-                           std::span<const wp::Field<wp::StandardSip>>(wp::kSipRequiredTailFields)}) {
-          if (std::any_of(table.begin(), table.end(), [&](const auto& f) { return k == f.name; })) {
-            set_field<wp::StandardSip>(table, sip, k, v, name, ignored);
-            done = true;
-          }
-        }
-        if (!done) set_field<wp::StandardSip>(wp::kSipOptionalFields, sip, k, v, name, last_optional);
-      }
-    }
-    sip.optional_fields = static_cast<std::size_t>(last_optional + 1);
-    n = wp::encode_sip(sip, buf);
-  } else if (name == "CONFIG") {
-    wp::ConfigPacket c;
-    set_fields<wp::ConfigPacket>(wp::kConfigFields, c, words, name);
-    n = wp::encode_config(c, buf);
-  } else if (name == "SYNC2") {
-    wp::Sync2Reply r;
-    set_fields<wp::Sync2Reply>(wp::kSync2ReplyFields, r, words, name);
-    n = wp::encode_sync2_reply(r, buf);
-  } else if (name == "ENCODER") {
-    wp::EncoderPacket e;
-    set_fields<wp::EncoderPacket>(wp::kEncoderFields, e, words, name);
-    n = wp::encode_encoder(e, buf);
-  } else if (name == "SIMSTAT") {
-    wp::SimStat s;
-    const auto last = set_fields<wp::SimStat>(wp::kSimStatFields, s, words, name);
-    s.fields_present = std::max(wp::kSimStatRequiredFields, static_cast<std::size_t>(last + 1));
-    n = wp::encode_simstat(s, buf);
-  } else if (name == "SERAUX") {
-    wp::SerAuxPacket s;
-    for (const auto& w : words) {
-      const auto [k, v] = split_kv(w, name);
-      if (k == "port") {
-        s.port = static_cast<std::uint8_t>(parse_integer(v, "SERAUX port"));
-        if (wp::seraux_id(s.port) == 0) throw UsageError("SERAUX port: " + v + " is not 1, 2 or 3");
-      } else if (k == "data") {
-        const auto bytes = parse_hex({v}, "SERAUX data");
-        if (bytes.size() > s.data.size()) throw UsageError("SERAUX data: too long");
-        std::copy(bytes.begin(), bytes.end(), s.data.begin());
-        s.length = bytes.size();
-      } else {
-        throw UsageError("SERAUX: no field named '" + k + "' (port, data)");
-      }
-    }
-    n = wp::encode_seraux(s, buf);
-  } else if (name == "IRSTATUS") {
-    wp::IrStatus s;
-    set_fields<wp::IrStatus>(wp::kIrStatusFields, s, words, name);
-    n = wp::encode_ir_status(s, buf);
-  } else if (name == "IRPLATFORM") {
-    wp::IrPlatform p;
-    set_fields<wp::IrPlatform>(wp::kIrPlatformFields, p, words, name);
-    n = wp::encode_ir_platform(p, buf);
-  } else if (name == "IRCONFIG") {
-    wp::IrConfig c;
-    set_fields<wp::IrConfig>(wp::kIrConfigFields, c, words, name);
-    n = wp::encode_ir_config(c, buf);
-  } else {
+  const auto* packet = std::find_if(std::begin(kRobotPackets), std::end(kRobotPackets),
+                                    [&](const RobotPacket& p) { return name == p.name; });
+  if (packet == std::end(kRobotPackets)) {
     std::string known;
     for (const auto& k : robot_packet_names()) known += " " + k;
     throw UsageError("unknown robot packet '" + raw_name + "' (known:" + known + ")");
   }
+  std::vector<std::uint8_t> buf(wp::kMaxFrameBytes);
+  const std::size_t n = packet->encode(words, name, buf);
   return finish(std::move(buf), n, name);
 }
 

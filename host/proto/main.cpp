@@ -62,19 +62,6 @@ void pump(int fd, CaptureDecoder& decoder, int gap_ms, std::size_t max_events) {
   decoder.finish();
 }
 
-Json summary_json(const wmaze::protocol::DecoderCounters& c) {
-  Json s;
-  s["frames"] = c.frames;
-  s["frame_bytes"] = c.frame_bytes;
-  Json rejected = Json::object();
-  for (std::size_t i = 0; i < wmaze::protocol::kRejectCauseCount; ++i) {
-    const auto cause = static_cast<wmaze::protocol::RejectCause>(i);
-    rejected[wmaze::protocol::reject_cause_name(cause)] = {{"spans", c.spans(cause)}, {"bytes", c.bytes(cause)}};
-  }
-  s["rejected"] = std::move(rejected);
-  return Json{{"summary", std::move(s)}};
-}
-
 std::string hex_out(const std::vector<std::uint8_t>& bytes, bool spaced) {
   std::string s = wmaze::proto::to_hex(bytes);
   if (!spaced) return s;
@@ -136,18 +123,9 @@ int run_conform(wmaze::proto::ConformOptions o, bool json, bool yes, bool ir, bo
   return report.failed() ? 1 : 0;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  CLI::App app{"wmaze-proto - read and write the ARCOS framed serial protocol (Pioneer and IR board links)"};
-  app.require_subcommand(1, 1);
-  app.set_version_flag("--version", wmaze::cli::version_line("wmaze-proto"));
-
-  // decode
-  auto* decode = app.add_subcommand(
-      "decode", "Decode frames into one JSON object per line: hex on the command line, raw bytes from stdin ('-' or "
-                "no argument), or a serial device. Rejected spans (garbage, bad header/count/checksum, truncated) "
-                "are printed too, with their reason and bytes.");
+// Each subcommand: its options (bound by CLI11, so they live in main) and the code that runs it.
+struct DecodeCommand {
+  CLI::App* app = nullptr;
   std::vector<std::string> hex_words;
   std::string device;
   int baud = 9600;
@@ -155,149 +133,202 @@ int main(int argc, char** argv) {
   int gap_ms = 100;
   std::size_t max_events = 0;
   bool summary = false;
-  decode->add_option("hex", hex_words, "Bytes in hex, spaces optional (e.g. FAFB060B1B64006F1B); '-' reads stdin");
-  decode->add_option("--device", device, "Read raw bytes from this serial device (termios raw mode)");
-  decode->add_option("--baud", baud, "Baud rate for --device (9600, 19200, 38400, 57600 or 115200, as the host)")->capture_default_str();
-  decode->add_option("--from", from, std::string("Sender of the bytes: robot, host or auto. ") +
-                                         wmaze::proto::direction_help())
+};
+
+struct EncodeCommand {
+  CLI::App* app = nullptr;
+  std::string name;
+  std::vector<std::string> args;
+  std::string from = "host";
+  bool player = false, with_nul = false, spaced = false;
+};
+
+struct LayoutCommand {
+  CLI::App* app = nullptr;
+  std::string name;
+};
+
+struct ConformCommand {
+  CLI::App* app = nullptr;
+  wmaze::proto::ConformOptions options;
+  bool json = false, yes = false, ir = false, arcos = false;
+  std::string trace;
+};
+
+struct SniffCommand {
+  CLI::App* app = nullptr;
+  wmaze::proto::SniffOptions options;
+};
+
+void add_decode(CLI::App& app, DecodeCommand& d) {
+  d.app = app.add_subcommand(
+      "decode", "Decode frames into one JSON object per line: hex on the command line, raw bytes from stdin ('-' or "
+                "no argument), or a serial device. Rejected spans (garbage, bad header/count/checksum, truncated) "
+                "are printed too, with their reason and bytes.");
+  d.app->add_option("hex", d.hex_words, "Bytes in hex, spaces optional (e.g. FAFB060B1B64006F1B); '-' reads stdin");
+  d.app->add_option("--device", d.device, "Read raw bytes from this serial device (termios raw mode)");
+  d.app->add_option("--baud", d.baud, "Baud rate for --device (9600, 19200, 38400, 57600 or 115200, as the host)")
+      ->capture_default_str();
+  d.app->add_option("--from", d.from, std::string("Sender of the bytes: robot, host or auto. ") +
+                                          wmaze::proto::direction_help())
       ->check(CLI::IsMember({"robot", "host", "auto"}))
       ->capture_default_str();
-  decode->add_option("--gap-ms", gap_ms,
-                     "stdin/device: a silence this long inside a frame reports it truncated (0: never)")
+  d.app->add_option("--gap-ms", d.gap_ms,
+                    "stdin/device: a silence this long inside a frame reports it truncated (0: never)")
       ->check(wmaze::cli::range(0, 3600000))
       ->capture_default_str();
-  decode->add_option("--max-events", max_events, "stdin/device: stop after this many frames+spans (0: no limit)");
-  decode->add_flag("--summary", summary, "Finish with a {\"summary\":...} line of the decoder's counters");
+  d.app->add_option("--max-events", d.max_events, "stdin/device: stop after this many frames+spans (0: no limit)");
+  d.app->add_flag("--summary", d.summary, "Finish with a {\"summary\":...} line of the decoder's counters");
+}
 
-  // encode
-  auto* encode = app.add_subcommand(
+void add_encode(CLI::App& app, EncodeCommand& e) {
+  e.app = app.add_subcommand(
       "encode", "Print one frame in hex. Host commands: NAME [ARGS] (e.g. VEL -100, VEL2 LEFT RIGHT, "
                 "SIM_SET_POSE X Y TH, POLLING text). Robot packets (--from robot): NAME field=value... "
                 "(SIP, CONFIG, SYNC2, ENCODER, SIMSTAT, SERAUX, IRSTATUS, IRPLATFORM, IRCONFIG).");
-  std::string name;
-  std::vector<std::string> args;
-  std::string encode_from = "host";
-  bool player = false, with_nul = false, spaced = false;
-  encode->add_option("name", name, "Command or packet name (case-insensitive)")->required();
-  encode->add_option("args", args, "Arguments (host) or field=value words (robot)");
-  encode->add_option("--from", encode_from, "host (a command) or robot (a server packet)")
+  e.app->add_option("name", e.name, "Command or packet name (case-insensitive)")->required();
+  e.app->add_option("args", e.args, "Arguments (host) or field=value words (robot)");
+  e.app->add_option("--from", e.from, "host (a command) or robot (a server packet)")
       ->check(CLI::IsMember({"robot", "host"}))
       ->capture_default_str();
-  encode->add_flag("--player", player, "VEL2 as Player sends it (0x3B + raw bytes) instead of ARIA's signed int");
-  encode->add_flag("--nul", with_nul, "Append a NUL after string arguments, as ARIA's comStr does");
-  encode->add_flag("--spaced", spaced, "Print bytes separated by spaces");
-  encode->allow_extras(false);
-  encode->prefix_command(false);
+  e.app->add_flag("--player", e.player, "VEL2 as Player sends it (0x3B + raw bytes) instead of ARIA's signed int");
+  e.app->add_flag("--nul", e.with_nul, "Append a NUL after string arguments, as ARIA's comStr does");
+  e.app->add_flag("--spaced", e.spaced, "Print bytes separated by spaces");
+  e.app->allow_extras(false);
+  e.app->prefix_command(false);
+}
 
-  auto* commands = app.add_subcommand("commands", "List every command number, name, argument and unit as JSON lines");
-
-  auto* layout = app.add_subcommand(
+void add_layout(CLI::App& app, LayoutCommand& l) {
+  l.app = app.add_subcommand(
       "layout", "Print a robot packet's field table as JSON lines: name, byte offset in the frame (null after a "
                 "string or the sonar pairs), wire type, unit");
-  std::string layout_name;
-  layout->add_option("name", layout_name, "SIP, CONFIG, SYNC2, ENCODER, SIMSTAT, IRSTATUS, IRPLATFORM, IRCONFIG")
+  l.app->add_option("name", l.name, "SIP, CONFIG, SYNC2, ENCODER, SIMSTAT, IRSTATUS, IRPLATFORM, IRCONFIG")
       ->required();
+}
 
-  // conform
-  auto* conform = app.add_subcommand(
+void add_conform(CLI::App& app, ConformCommand& c) {
+  c.app = app.add_subcommand(
       "conform", "Run the ARCOS server conformance suite (or the IR board's) against a target and report PASS, FAIL or "
                  "DEVIATES per check, then a summary (docs/conformance.md). Exit code 0: no check failed; 1: a check "
                  "failed; 2: bad usage or the target cannot be opened.");
-  wmaze::proto::ConformOptions conform_options;
-  bool conform_json = false, conform_yes = false, conform_ir = false, conform_arcos = false;
-  std::string conform_trace;
-  conform->add_option("target", conform_options.target, "Serial device (/dev/ttyUSB0), pty path, or tcp:HOST:PORT (MobileSim: tcp:localhost:8101)")
+  c.app->add_option("target", c.options.target, "Serial device (/dev/ttyUSB0), pty path, or tcp:HOST:PORT (MobileSim: tcp:localhost:8101)")
       ->required();
-  conform->add_option("--baud", conform_options.baud, "Baud rate of a serial device")->capture_default_str();
-  conform->add_flag("--safe", conform_options.safe,
-                    "Send only commands that do not move the robot (first contact with real hardware)");
-  conform->add_flag("--yes", conform_yes, "Run the moving checks without asking on the terminal");
-  auto* ir_flag = conform->add_flag("--ir", conform_ir, "Run the IR board suite (default: chosen by the SYNC2 class, IRBoard)");
-  conform->add_flag("--arcos", conform_arcos, "Run the ARCOS suite whatever the SYNC2 class says")->excludes(ir_flag);
-  conform->add_option("--time-scale", conform_options.time_scale,
-                      "The target's clock runs this many times real time (wmaze-sim --speed N); timing checks scale by it")
+  c.app->add_option("--baud", c.options.baud, "Baud rate of a serial device")->capture_default_str();
+  c.app->add_flag("--safe", c.options.safe,
+                  "Send only commands that do not move the robot (first contact with real hardware)");
+  c.app->add_flag("--yes", c.yes, "Run the moving checks without asking on the terminal");
+  auto* ir_flag = c.app->add_flag("--ir", c.ir, "Run the IR board suite (default: chosen by the SYNC2 class, IRBoard)");
+  c.app->add_flag("--arcos", c.arcos, "Run the ARCOS suite whatever the SYNC2 class says")->excludes(ir_flag);
+  c.app->add_option("--time-scale", c.options.time_scale,
+                    "The target's clock runs this many times real time (wmaze-sim --speed N); timing checks scale by it")
       ->check(wmaze::cli::range(0.1, 100.0))
       ->capture_default_str();
-  conform->add_option("--repeats", conform_options.repeats, "Measurement windows a timing check may use before it fails")
+  c.app->add_option("--repeats", c.options.repeats, "Measurement windows a timing check may use before it fails")
       ->check(wmaze::cli::range(1, 10))
       ->capture_default_str();
-  conform->add_flag("--json", conform_json, "Print the report as one JSON object instead of text");
-  conform->add_option("--trace", conform_trace, "Write every byte both ways to this file as JSON lines (as sniff prints them)");
+  c.app->add_flag("--json", c.json, "Print the report as one JSON object instead of text");
+  c.app->add_option("--trace", c.trace, "Write every byte both ways to this file as JSON lines (as sniff prints them)");
+}
 
-  // sniff
-  auto* sniff = app.add_subcommand(
+void add_sniff(CLI::App& app, SniffCommand& s) {
+  s.app = app.add_subcommand(
       "sniff", "Sit between a client and a device: make a pty for the client (--link), open the device (serial, pty "
                "or tcp:HOST:PORT), forward bytes unchanged both ways and print every frame and rejected span of both "
                "directions as JSON lines with a time stamp (t, seconds) and a direction (dir). Stops on SIGINT/SIGTERM.");
-  wmaze::proto::SniffOptions sniff_options;
-  sniff->add_option("device", sniff_options.device, "The device the client would open: serial device, pty path or tcp:HOST:PORT")
+  wmaze::proto::SniffOptions& o = s.options;
+  s.app->add_option("device", o.device, "The device the client would open: serial device, pty path or tcp:HOST:PORT")
       ->required();
-  sniff->add_option("--link", sniff_options.link, "Path of the symlink to the new pty the client opens instead")->required();
-  sniff->add_option("--baud", sniff_options.baud, "Baud rate of a serial device")->capture_default_str();
-  sniff->add_option("--gap-ms", sniff_options.gap_ms, "A silence this long inside a frame reports it truncated (0: never)")
+  s.app->add_option("--link", o.link, "Path of the symlink to the new pty the client opens instead")->required();
+  s.app->add_option("--baud", o.baud, "Baud rate of a serial device")->capture_default_str();
+  s.app->add_option("--gap-ms", o.gap_ms, "A silence this long inside a frame reports it truncated (0: never)")
       ->check(wmaze::cli::range(0, 3600000))
       ->capture_default_str();
-  sniff->add_option("--max-events", sniff_options.max_events, "Stop after this many frames+spans (0: no limit)");
-  sniff->add_option("--duration", sniff_options.duration_s, "Stop after this many seconds (0: no limit)")
+  s.app->add_option("--max-events", o.max_events, "Stop after this many frames+spans (0: no limit)");
+  s.app->add_option("--duration", o.duration_s, "Stop after this many seconds (0: no limit)")
       ->check(wmaze::cli::range(0.0, 1e6));
-  sniff->add_flag("--summary", sniff_options.summary, "Finish with a {\"summary\":...} line of both decoders' counters");
+  s.app->add_flag("--summary", o.summary, "Finish with a {\"summary\":...} line of both decoders' counters");
+}
 
+int run_commands() {
+  for (const auto& info : wmaze::protocol::command_table()) {
+    Json j;
+    j["id"] = info.number;
+    j["name"] = info.name;
+    if (info.wait_name != nullptr) j["wait_name"] = info.wait_name;
+    j["arg"] = wmaze::protocol::arg_kind_name(info.arg);
+    if (*info.unit != '\0') j["unit"] = info.unit;
+    j["meaning"] = info.meaning;
+    std::cout << j.dump() << '\n';
+  }
+  return 0;
+}
+
+int run_encode(const EncodeCommand& e) {
+  const auto bytes = e.from == "robot" ? wmaze::proto::encode_robot_words(e.name, e.args)
+                                       : wmaze::proto::encode_command_words(e.name, e.args, {e.player, e.with_nul});
+  std::cout << hex_out(bytes, e.spaced) << '\n';
+  return 0;
+}
+
+int run_decode(const DecodeCommand& d) {
+  const Direction direction = d.from == "robot" ? Direction::kRobot : d.from == "host" ? Direction::kHost : Direction::kAuto;
+  CaptureDecoder decoder(direction, [](const Json& j) { std::cout << j << '\n'; });  // streamed: a long span makes a long line
+  const bool from_stdin = d.hex_words.empty() || (d.hex_words.size() == 1 && d.hex_words[0] == "-");
+  if (!d.device.empty()) {
+    if (!d.hex_words.empty()) throw UsageError("decode: give either hex bytes or --device, not both");
+    // The same serial port as the host's (raw 8N1 at --baud, or tcp:HOST:PORT), read here by poll().
+    asio::io_context io;
+    wmaze::io::SerialPort port(io);
+    try {
+      port.open(d.device, static_cast<unsigned>(d.baud));
+    } catch (const wmaze::io::IoError& e) {
+      throw UsageError(std::string("decode --device ") + e.what());
+    }
+    pump(port.native_handle(), decoder, d.gap_ms, d.max_events);
+  } else if (from_stdin) {
+    pump(STDIN_FILENO, decoder, d.gap_ms, d.max_events);
+  } else {
+    const auto bytes = wmaze::proto::parse_hex(d.hex_words, "decode");
+    decoder.feed(bytes);
+    decoder.finish();
+  }
+  if (d.summary) std::cout << Json{{"summary", wmaze::proto::counters_json(decoder.counters())}}.dump() << '\n';
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"wmaze-proto - read and write the ARCOS framed serial protocol (Pioneer and IR board links)"};
+  app.require_subcommand(1, 1);
+  app.set_version_flag("--version", wmaze::cli::version_line("wmaze-proto"));
+  DecodeCommand decode;
+  EncodeCommand encode;
+  LayoutCommand layout;
+  ConformCommand conform;
+  SniffCommand sniff;
+  add_decode(app, decode);
+  add_encode(app, encode);
+  auto* commands = app.add_subcommand("commands", "List every command number, name, argument and unit as JSON lines");
+  add_layout(app, layout);
+  add_conform(app, conform);
+  add_sniff(app, sniff);
   wmaze::cli::check_numbers(app);
   if (const auto code = wmaze::cli::parse_or_exit(app, argc, argv)) return *code;
 
   try {
-    if (*conform) return run_conform(conform_options, conform_json, conform_yes, conform_ir, conform_arcos, conform_trace);
-    if (*sniff) {
+    if (*conform.app) return run_conform(conform.options, conform.json, conform.yes, conform.ir, conform.arcos, conform.trace);
+    if (*sniff.app) {
       std::signal(SIGPIPE, SIG_IGN);
-      return wmaze::proto::run_sniff(sniff_options, [](const Json& j) { std::cout << j.dump() << std::endl; });
+      return wmaze::proto::run_sniff(sniff.options, [](const Json& j) { std::cout << j.dump() << std::endl; });
     }
-    if (*commands) {
-      for (const auto& info : wmaze::protocol::command_table()) {
-        Json j;
-        j["id"] = info.number;
-        j["name"] = info.name;
-        if (info.wait_name != nullptr) j["wait_name"] = info.wait_name;
-        j["arg"] = wmaze::protocol::arg_kind_name(info.arg);
-        if (*info.unit != '\0') j["unit"] = info.unit;
-        j["meaning"] = info.meaning;
-        std::cout << j.dump() << '\n';
-      }
+    if (*commands) return run_commands();
+    if (*layout.app) {
+      for (const auto& row : wmaze::proto::layout_rows(layout.name)) std::cout << row.dump() << '\n';
       return 0;
     }
-    if (*layout) {
-      for (const auto& row : wmaze::proto::layout_rows(layout_name)) std::cout << row.dump() << '\n';
-      return 0;
-    }
-    if (*encode) {
-      const auto bytes = encode_from == "robot"
-                             ? wmaze::proto::encode_robot_words(name, args)
-                             : wmaze::proto::encode_command_words(name, args, {player, with_nul});
-      std::cout << hex_out(bytes, spaced) << '\n';
-      return 0;
-    }
-    const Direction direction = from == "robot" ? Direction::kRobot : from == "host" ? Direction::kHost : Direction::kAuto;
-    CaptureDecoder decoder(direction, [](const Json& j) { std::cout << j << '\n'; });  // streamed: a long span makes a long line
-    const bool from_stdin = hex_words.empty() || (hex_words.size() == 1 && hex_words[0] == "-");
-    if (!device.empty()) {
-      if (!hex_words.empty()) throw UsageError("decode: give either hex bytes or --device, not both");
-      // The same serial port as the host's (raw 8N1 at --baud, or tcp:HOST:PORT), read here by poll().
-      asio::io_context io;
-      wmaze::io::SerialPort port(io);
-      try {
-        port.open(device, static_cast<unsigned>(baud));
-      } catch (const wmaze::io::IoError& e) {
-        throw UsageError(std::string("decode --device ") + e.what());
-      }
-      pump(port.native_handle(), decoder, gap_ms, max_events);
-    } else if (from_stdin) {
-      pump(STDIN_FILENO, decoder, gap_ms, max_events);
-    } else {
-      const auto bytes = wmaze::proto::parse_hex(hex_words, "decode");
-      decoder.feed(bytes);
-      decoder.finish();
-    }
-    if (summary) std::cout << summary_json(decoder.counters()).dump() << '\n';
-    return 0;
+    if (*encode.app) return run_encode(encode);
+    return run_decode(decode);
   } catch (const wmaze::io::IoError& e) {
     std::cerr << "wmaze-proto: " << e.what() << '\n';
     return kUsageExit;

@@ -71,140 +71,153 @@ struct ClientPty {
   ClientPty& operator=(const ClientPty&) = delete;
 };
 
-}  // namespace
+// One sniffing session: the device, the client's pty, a decoder per direction, and the timers; run() returns the
+// exit code once a stop condition (max events, duration, a signal, an end closing) is met.
+class Session {
+ public:
+  Session(const SniffOptions& o, const std::function<void(const Json&)>& out)
+      : o_(o), out_(out), pty_(o.link), client_(io_, pty_.master),  // the descriptor owns the master
+        start_(Clock::now()),
+        from_client_(Direction::kHost, sink_for("host->device")),
+        from_device_(Direction::kRobot, sink_for("device->host")),
+        gap_timer_(io_),
+        signals_(io_, SIGINT, SIGTERM) {
+    // With no client reading, the pty's buffer fills: what does not fit is dropped (and counted), never waited for.
+    ::fcntl(pty_.master, F_SETFL, ::fcntl(pty_.master, F_GETFL) | O_NONBLOCK);
+  }
 
-int run_sniff(const SniffOptions& o, const std::function<void(const Json&)>& out) {
-  asio::io_context io;
-  io::SerialPort device(io);
-  device.open(o.device, o.baud);
-  ClientPty pty(o.link);
-  asio::posix::stream_descriptor client(io, pty.master);  // owns the master from here
+  int run() {
+    out_(Json{{"sniff", {{"client_link", o_.link}, {"pty", pty_.slave_name}, {"device", o_.device}}}});
+    read_device();
+    read_client();
+    check_gaps();
+    signals_.async_wait([this](const std::error_code& ec, int) {
+      if (!ec) stop(0);
+    });
+    io_.run();
+    from_client_.finish();
+    from_device_.finish();
+    if (o_.summary) {
+      out_(Json{{"summary",
+                 {{"host->device", counters_json(from_client_.counters())},
+                  {"device->host", counters_json(from_device_.counters())},
+                  {"dropped_to_client", dropped_to_client_}}}});
+    }
+    device_.close();
+    return exit_code_;
+  }
 
-  const auto start = Clock::now();
-  std::size_t events = 0;
-  int exit_code = 0;
-  bool stopping = false;
-  auto stop = [&](int code) {
-    if (stopping) return;
-    stopping = true;
-    exit_code = code;
-    io.stop();
+ private:
+  // The device is opened before the pty is made (a device that cannot be opened leaves no link behind).
+  struct OpenedPort : io::SerialPort {
+    OpenedPort(asio::io_context& io, const SniffOptions& o) : io::SerialPort(io) { open(o.device, o.baud); }
   };
-  auto sink_for = [&](const char* dir) {
-    return [&, dir](const Json& event) {
+
+  [[nodiscard]] double seconds() const { return std::chrono::duration<double>(Clock::now() - start_).count(); }
+
+  void stop(int code) {
+    if (stopping_) return;
+    stopping_ = true;
+    exit_code_ = code;
+    io_.stop();
+  }
+
+  CaptureDecoder::Sink sink_for(const char* dir) {
+    return [this, dir](const Json& event) {
       Json j;
-      j["t"] = std::chrono::duration<double>(Clock::now() - start).count();
+      j["t"] = seconds();
       j["dir"] = dir;
       j.update(event);
-      out(j);
-      if (o.max_events > 0 && ++events >= o.max_events) stop(0);
+      out_(j);
+      if (o_.max_events > 0 && ++events_ >= o_.max_events) stop(0);
     };
-  };
-  CaptureDecoder from_client(Direction::kHost, sink_for("host->device"));
-  CaptureDecoder from_device(Direction::kRobot, sink_for("device->host"));
-  Clock::time_point client_last{}, device_last{};
+  }
 
-  // With no client reading, the pty's buffer fills: what does not fit is dropped (and counted), never waited for.
-  ::fcntl(pty.master, F_SETFL, ::fcntl(pty.master, F_GETFL) | O_NONBLOCK);
-  std::uint64_t dropped_to_client = 0;
-  auto write_client = [&](std::span<const std::uint8_t> bytes) {
+  void write_client(std::span<const std::uint8_t> bytes) {
     std::size_t done = 0;
     while (done < bytes.size()) {
-      const ssize_t n = ::write(pty.master, bytes.data() + done, bytes.size() - done);
+      const ssize_t n = ::write(pty_.master, bytes.data() + done, bytes.size() - done);
       if (n > 0) {
         done += static_cast<std::size_t>(n);
       } else if (n < 0 && errno == EINTR) {
         continue;
       } else {
-        dropped_to_client += bytes.size() - done;
+        dropped_to_client_ += bytes.size() - done;
         return;
       }
     }
-  };
+  }
 
-  out(Json{{"sniff", {{"client_link", o.link}, {"pty", pty.slave_name}, {"device", o.device}}}});
+  void read_device() {
+    device_.start_reading(
+        [this](std::span<const std::uint8_t> bytes) {
+          write_client(bytes);  // unchanged, before decoding
+          device_last_ = Clock::now();
+          from_device_.feed(bytes);
+        },
+        [this](const std::error_code& ec) {
+          out_(Json{{"t", seconds()}, {"event", "device closed"}, {"reason", ec.message()}});
+          stop(1);
+        });
+  }
 
-  device.start_reading(
-      [&](std::span<const std::uint8_t> bytes) {
-        write_client(bytes);  // unchanged, before decoding
-        device_last = Clock::now();
-        from_device.feed(bytes);
-      },
-      [&](const std::error_code& ec) {
-        out(Json{{"t", std::chrono::duration<double>(Clock::now() - start).count()},
-                 {"event", "device closed"},
-                 {"reason", ec.message()}});
-        stop(1);
-      });
-
-  std::array<std::uint8_t, 512> buffer{};
-  std::function<void()> read_client = [&] {
-    client.async_read_some(asio::buffer(buffer), [&](const std::error_code& ec, std::size_t n) {
+  void read_client() {
+    client_.async_read_some(asio::buffer(buffer_), [this](const std::error_code& ec, std::size_t n) {
       if (n > 0) {
-        device.write(std::span<const std::uint8_t>(buffer.data(), n));
-        client_last = Clock::now();
-        from_client.feed(std::span<const std::uint8_t>(buffer.data(), n));
+        device_.write(std::span<const std::uint8_t>(buffer_.data(), n));
+        client_last_ = Clock::now();
+        from_client_.feed(std::span<const std::uint8_t>(buffer_.data(), n));
       }
       if (ec) {
         if (ec == asio::error::operation_aborted) return;
         // EIO would mean no slave at all; we hold one, so this is a real error.
-        out(Json{{"event", "client pty error"}, {"reason", ec.message()}});
+        out_(Json{{"event", "client pty error"}, {"reason", ec.message()}});
         stop(1);
         return;
       }
       read_client();
     });
-  };
-  read_client();
+  }
 
   // Inter-byte gaps: a frame left half-way for gap_ms is reported truncated (ARIA's receiver does the same).
-  asio::steady_timer gap_timer(io);
-  const auto tick = std::chrono::milliseconds(o.gap_ms > 0 ? std::max(5, o.gap_ms / 4) : 100);
-  std::function<void()> check_gaps = [&] {
-    gap_timer.expires_after(tick);
-    gap_timer.async_wait([&](const std::error_code& ec) {
+  void check_gaps() {
+    const auto tick = std::chrono::milliseconds(o_.gap_ms > 0 ? std::max(5, o_.gap_ms / 4) : 100);
+    gap_timer_.expires_after(tick);
+    gap_timer_.async_wait([this](const std::error_code& ec) {
       if (ec) return;
       const auto now = Clock::now();
-      const auto gap = std::chrono::milliseconds(o.gap_ms);
-      if (o.gap_ms > 0 && !from_client.idle() && now - client_last >= gap) from_client.finish();
-      if (o.gap_ms > 0 && !from_device.idle() && now - device_last >= gap) from_device.finish();
-      if (o.duration_s > 0.0 && std::chrono::duration<double>(now - start).count() >= o.duration_s) {
+      const auto gap = std::chrono::milliseconds(o_.gap_ms);
+      if (o_.gap_ms > 0 && !from_client_.idle() && now - client_last_ >= gap) from_client_.finish();
+      if (o_.gap_ms > 0 && !from_device_.idle() && now - device_last_ >= gap) from_device_.finish();
+      if (o_.duration_s > 0.0 && std::chrono::duration<double>(now - start_).count() >= o_.duration_s) {
         stop(0);
         return;
       }
       check_gaps();
     });
-  };
-  check_gaps();
-
-  asio::signal_set signals(io, SIGINT, SIGTERM);
-  signals.async_wait([&](const std::error_code& ec, int) {
-    if (!ec) stop(0);
-  });
-
-  io.run();
-  from_client.finish();
-  from_device.finish();
-  if (o.summary) {
-    auto counters = [](const protocol::DecoderCounters& c) {
-      Json s;
-      s["frames"] = c.frames;
-      s["frame_bytes"] = c.frame_bytes;
-      Json rejected = Json::object();
-      for (std::size_t i = 0; i < protocol::kRejectCauseCount; ++i) {
-        const auto cause = static_cast<protocol::RejectCause>(i);
-        rejected[protocol::reject_cause_name(cause)] = {{"spans", c.spans(cause)}, {"bytes", c.bytes(cause)}};
-      }
-      s["rejected"] = std::move(rejected);
-      return s;
-    };
-    out(Json{{"summary",
-              {{"host->device", counters(from_client.counters())},
-               {"device->host", counters(from_device.counters())},
-               {"dropped_to_client", dropped_to_client}}}});
   }
-  device.close();
-  return exit_code;
-}
+
+  const SniffOptions& o_;
+  const std::function<void(const Json&)>& out_;
+  asio::io_context io_;
+  OpenedPort device_{io_, o_};
+  ClientPty pty_;
+  asio::posix::stream_descriptor client_;
+  Clock::time_point start_;
+  std::size_t events_ = 0;
+  int exit_code_ = 0;
+  bool stopping_ = false;
+  CaptureDecoder from_client_;
+  CaptureDecoder from_device_;
+  Clock::time_point client_last_{}, device_last_{};
+  std::uint64_t dropped_to_client_ = 0;
+  std::array<std::uint8_t, 512> buffer_{};
+  asio::steady_timer gap_timer_;
+  asio::signal_set signals_;
+};
+
+}  // namespace
+
+int run_sniff(const SniffOptions& o, const std::function<void(const Json&)>& out) { return Session(o, out).run(); }
 
 }  // namespace wmaze::proto

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <stdexcept>
 #include <string>
 #include <utility>
 
@@ -85,10 +86,13 @@ class OwnedDir {
   fs::path dir_;
 };
 
-}  // namespace
+// Bad input found after parsing (a clear message; exit code 2).
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
 
-int main(int argc, char** argv) {
-  CLI::App app{"wmaze-sim - the Pioneer (ARCOS) and IR-board firmware cores against the simulated arena, on ptys"};
+// The command line's values, as CLI11 fills them.
+struct Args {
   std::string link_dir, status_file, speed_text = "1", scenario_name = "sim", firmware = "host", qemu_program, image_dir;
   std::vector<std::string> faults;
   int tcp_port = 0;
@@ -98,141 +102,171 @@ int main(int argc, char** argv) {
   bool lockstep = false;
   std::string watchdog = "robot";
   int inter_byte_timeout_ms = wmaze::firmware::link::kDefaultInterByteTimeoutMs;
+};
+
+void add_options(CLI::App& app, Args& a) {
   app.set_version_flag("--version", wmaze::cli::version_line("wmaze-sim"));
   app.option_defaults()->always_capture_default();  // --help shows every default
-  app.add_option("--link-dir", link_dir, "Make DIR/pioneer and DIR/ir symlinks to the ptys (and DIR/camera.sock, DIR/control.sock)");
-  app.add_flag("--own-link-dir", own_link_dir,
+  app.add_option("--link-dir", a.link_dir, "Make DIR/pioneer and DIR/ir symlinks to the ptys (and DIR/camera.sock, DIR/control.sock)");
+  app.add_flag("--own-link-dir", a.own_link_dir,
                "Remove --link-dir when this program ends, however it ends (the caller made it for this run)");
-  app.add_option("--status", status_file, "Write the status JSON here once everything is listening");
-  app.add_option("--speed", speed_text, "Virtual time: 1 (real time), N (x real time) or max (as fast as the clients read)");
-  app.add_option("--scenario", scenario_name, "Scenario name (scenarios/NAME.toml) or file");
-  app.add_option("--tcp", tcp_port, "Also serve the Pioneer on 127.0.0.1:PORT, as MobileSim does (off by default)")
+  app.add_option("--status", a.status_file, "Write the status JSON here once everything is listening");
+  app.add_option("--speed", a.speed_text, "Virtual time: 1 (real time), N (x real time) or max (as fast as the clients read)");
+  app.add_option("--scenario", a.scenario_name, "Scenario name (scenarios/NAME.toml) or file");
+  app.add_option("--tcp", a.tcp_port, "Also serve the Pioneer on 127.0.0.1:PORT, as MobileSim does (off by default)")
       ->check(wmaze::cli::range(1, 65535));
-  app.add_option("--firmware", firmware,
+  app.add_option("--firmware", a.firmware,
                  "host: the firmware cores through the host port; qemu:lm3s6965 or qemu:stm32f1: the cross-compiled "
                  "images under qemu-system-arm (processor in the loop; --speed 1 or max)");
-  app.add_option("--qemu", qemu_program, "qemu-system-arm to run (default: from PATH)");
-  app.add_option("--image-dir", image_dir, "Directory with arcos-<board>.elf and ir-<board>.elf (default: the build tree's cross/<board>/images)");
-  app.add_option("--fault", faults, "Faults from the start, e.g. pioneer:corrupt=0.01,drop=0.001,delay=0.001,delay_ms=50");
-  app.add_option("--slip", slip, "Relative std. dev. of encoder travel per ms (odometry slip)")->check(wmaze::cli::range(0.0, 1.0));
-  app.add_option("--sonar-noise", sonar_noise, "Std. dev. of sonar ranges, metres")->check(wmaze::cli::range(0.0, 1.0));
-  app.add_option("--seed", seed, "Seed of the noise and fault streams");
-  app.add_flag("--lockstep", lockstep,
+  app.add_option("--qemu", a.qemu_program, "qemu-system-arm to run (default: from PATH)");
+  app.add_option("--image-dir", a.image_dir, "Directory with arcos-<board>.elf and ir-<board>.elf (default: the build tree's cross/<board>/images)");
+  app.add_option("--fault", a.faults, "Faults from the start, e.g. pioneer:corrupt=0.01,drop=0.001,delay=0.001,delay_ms=50");
+  app.add_option("--slip", a.slip, "Relative std. dev. of encoder travel per ms (odometry slip)")->check(wmaze::cli::range(0.0, 1.0));
+  app.add_option("--sonar-noise", a.sonar_noise, "Std. dev. of sonar ranges, metres")->check(wmaze::cli::range(0.0, 1.0));
+  app.add_option("--seed", a.seed, "Seed of the noise and fault streams");
+  app.add_flag("--lockstep", a.lockstep,
                "With --speed max: the clock runs only as the host's 'idle' reports on the control socket allow, so "
                "one seed gives one run (wmaze sim-run does this; other clients leave the clock stopped)");
-  app.add_option("--watchdog", watchdog,
+  app.add_option("--watchdog", a.watchdog,
                  "robot: the ARCOS watchdog (2 s without a packet stops the robot) counts robot time, as on a real "
                  "Pioneer; wall: it counts wall time, for clients that refresh their commands by the wall clock "
                  "(ARIA: every 500 ms) at --speed max (host firmware only; docs/sil.md)")
       ->check(CLI::IsMember({"robot", "wall"}));
-  app.add_option("--inter-byte-timeout", inter_byte_timeout_ms,
+  app.add_option("--inter-byte-timeout", a.inter_byte_timeout_ms,
                  "A silence this long (ms of robot time) inside a frame abandons it, on both devices (0: never; "
                  "host firmware only)")
       ->check(CLI::Range(0, 60000));
   wmaze::cli::check_numbers(app);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    app.exit(e);
-    return e.get_exit_code() == 0 ? 0 : 2;
-  }
-  const OwnedDir owned(own_link_dir ? fs::path(link_dir) : fs::path());
+}
+
+// From here on a stop signal only asks the loop to end (before it starts: at once), so the way out is main's.
+// A caller may hand them over blocked (wmaze's SimProcess does, so that its death signal waits for these handlers).
+void take_stop_signals() {
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   std::signal(SIGHUP, on_signal);
   std::signal(SIGPIPE, SIG_IGN);
-  // From here on a stop signal only asks the loop to end (before it starts: at once), so the way out is main's.
-  // A caller may hand them over blocked (wmaze's SimProcess does, so that its death signal waits for these handlers).
   sigset_t stops;
   sigemptyset(&stops);
   sigaddset(&stops, SIGINT);
   sigaddset(&stops, SIGTERM);
   sigaddset(&stops, SIGHUP);
   ::sigprocmask(SIG_UNBLOCK, &stops, nullptr);
+}
 
+// --speed: 1, a factor N > 0, or max (0).
+double parse_speed(const std::string& text) {
+  if (text == "max") return 0.0;
+  double speed = 0.0;
+  bool ok = false;
+  try {
+    ok = wmaze::cli::read_real(text, speed).empty() && speed > 0.0;
+  } catch (const std::exception&) {
+    ok = false;
+  }
+  if (!ok) throw UsageError("--speed " + text + ": want 1, a factor N > 0, or max");
+  return speed;
+}
+
+// --firmware qemu:<board>: the board's images and qemu-system-arm must be there (fills in their defaults).
+void check_qemu_firmware(Args& a, double speed) {
+  std::string board;
+  try {
+    board = wmaze::sim::qemu_board_of(a.firmware);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
+  if (speed > 0.0 && speed != 1.0) {
+    throw UsageError("--speed " + a.speed_text + " with --firmware " + a.firmware +
+                     ": QEMU's clock runs at real time (1) or as fast as it can (max), not at a factor N");
+  }
+  if (a.image_dir.empty()) a.image_dir = default_image_dir(board).string();
+  for (const char* image : {"arcos", "ir"}) {
+    const fs::path elf = fs::path(a.image_dir) / (std::string(image) + "-" + board + ".elf");
+    if (!fs::is_regular_file(elf)) {
+      throw UsageError("--firmware " + a.firmware + ": no image " + elf.string() +
+                       " (build the cross images: cmake --build build, or give --image-dir)");
+    }
+  }
+  try {
+    a.qemu_program = wmaze::sim::find_qemu(a.qemu_program);
+  } catch (const wmaze::sim::QemuError& e) {
+    throw UsageError("--firmware " + a.firmware + ": " + e.what());
+  }
+}
+
+// The simulator's options from the command line; bad input throws UsageError.
+wmaze::sim::SimOptions sim_options(Args& a) {
+  wmaze::sim::SimOptions o;
+  o.speed = parse_speed(a.speed_text);
+  if (a.firmware != "host") check_qemu_firmware(a, o.speed);
+  o.firmware = a.firmware;
+  o.qemu_program = a.qemu_program;
+  o.qemu_image_dir = a.image_dir;
+  try {
+    for (const std::string& f : a.faults) parse_fault(f, o);
+    o.scenario = wmaze::world::load_scenario(find_scenario(a.scenario_name));
+  } catch (const CLI::ValidationError& e) {
+    throw UsageError(e.what());
+  } catch (const wmaze::world::ScenarioError& e) {
+    throw UsageError(e.what());
+  }
+  o.link_dir = a.link_dir;
+  o.tcp_port = a.tcp_port;
+  o.body.slip_sd = a.slip;
+  o.body.sonar_noise_m = a.sonar_noise;
+  o.body.noise_seed = a.seed;
+  o.fault_seed = a.seed;
+  o.lockstep = a.lockstep;
+  o.watchdog_wall = a.watchdog == "wall";
+  o.inter_byte_timeout_ms = a.inter_byte_timeout_ms;
+  if ((o.watchdog_wall || a.inter_byte_timeout_ms != wmaze::firmware::link::kDefaultInterByteTimeoutMs) &&
+      a.firmware != "host") {
+    throw UsageError("--watchdog wall and --inter-byte-timeout need --firmware host (the images keep their "
+                     "robot-time watchdog and their 100 ms timeout)");
+  }
+  if (a.lockstep && (o.speed > 0.0 || a.firmware != "host" || a.tcp_port > 0))
+    throw UsageError("--lockstep needs --speed max and --firmware host, without --tcp");
+  return o;
+}
+
+// Starts the simulator, announces its status (stdout, and --status atomically), and runs it until a stop signal.
+void run_simulator(wmaze::sim::SimOptions o, const std::string& status_file) {
+  wmaze::sim::Simulator sim(std::move(o));
+  sim.start();
+  const std::string status = sim.status_json();
+  if (!status_file.empty()) {
+    const std::string tmp = status_file + ".tmp";
+    std::ofstream(tmp) << status << '\n';
+    fs::rename(tmp, status_file);
+  }
+  std::cout << status << std::endl;
+  sim.run(g_stop);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"wmaze-sim - the Pioneer (ARCOS) and IR-board firmware cores against the simulated arena, on ptys"};
+  Args args;
+  add_options(app, args);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return e.get_exit_code() == 0 ? 0 : 2;
+  }
+  const OwnedDir owned(args.own_link_dir ? fs::path(args.link_dir) : fs::path());
+  take_stop_signals();
   wmaze::sim::SimOptions o;
   try {
-    if (speed_text == "max") {
-      o.speed = 0.0;
-    } else {
-      if (!wmaze::cli::read_real(speed_text, o.speed).empty() || !(o.speed > 0.0)) throw std::invalid_argument("speed");
-    }
-  } catch (const std::exception&) {
-    std::cerr << "wmaze-sim: --speed " << speed_text << ": want 1, a factor N > 0, or max\n";
-    return 2;
-  }
-  if (firmware != "host") {
-    std::string board;
-    try {
-      board = wmaze::sim::qemu_board_of(firmware);
-    } catch (const std::invalid_argument& e) {
-      std::cerr << "wmaze-sim: " << e.what() << '\n';
-      return 2;
-    }
-    if (o.speed > 0.0 && o.speed != 1.0) {
-      std::cerr << "wmaze-sim: --speed " << speed_text << " with --firmware " << firmware
-                << ": QEMU's clock runs at real time (1) or as fast as it can (max), not at a factor N\n";
-      return 2;
-    }
-    if (image_dir.empty()) image_dir = default_image_dir(board).string();
-    for (const char* image : {"arcos", "ir"}) {
-      const fs::path elf = fs::path(image_dir) / (std::string(image) + "-" + board + ".elf");
-      if (!fs::is_regular_file(elf)) {
-        std::cerr << "wmaze-sim: --firmware " << firmware << ": no image " << elf.string()
-                  << " (build the cross images: cmake --build build, or give --image-dir)\n";
-        return 2;
-      }
-    }
-    try {
-      qemu_program = wmaze::sim::find_qemu(qemu_program);
-    } catch (const wmaze::sim::QemuError& e) {
-      std::cerr << "wmaze-sim: --firmware " << firmware << ": " << e.what() << '\n';
-      return 2;
-    }
-  }
-  o.firmware = firmware;
-  o.qemu_program = qemu_program;
-  o.qemu_image_dir = image_dir;
-  try {
-    for (const std::string& f : faults) parse_fault(f, o);
-    o.scenario = wmaze::world::load_scenario(find_scenario(scenario_name));
-  } catch (const CLI::ValidationError& e) {
-    std::cerr << "wmaze-sim: " << e.what() << '\n';
-    return 2;
-  } catch (const wmaze::world::ScenarioError& e) {
+    o = sim_options(args);
+  } catch (const UsageError& e) {
     std::cerr << "wmaze-sim: " << e.what() << '\n';
     return 2;
   }
-  o.link_dir = link_dir;
-  o.tcp_port = tcp_port;
-  o.body.slip_sd = slip;
-  o.body.sonar_noise_m = sonar_noise;
-  o.body.noise_seed = seed;
-  o.fault_seed = seed;
-  o.lockstep = lockstep;
-  o.watchdog_wall = watchdog == "wall";
-  o.inter_byte_timeout_ms = inter_byte_timeout_ms;
-  if ((o.watchdog_wall || inter_byte_timeout_ms != wmaze::firmware::link::kDefaultInterByteTimeoutMs) && firmware != "host") {
-    std::cerr << "wmaze-sim: --watchdog wall and --inter-byte-timeout need --firmware host (the images keep their "
-                 "robot-time watchdog and their 100 ms timeout)\n";
-    return 2;
-  }
-  if (lockstep && (o.speed > 0.0 || firmware != "host" || tcp_port > 0)) {
-    std::cerr << "wmaze-sim: --lockstep needs --speed max and --firmware host, without --tcp\n";
-    return 2;
-  }
-
   try {
-    wmaze::sim::Simulator sim(std::move(o));
-    sim.start();
-    const std::string status = sim.status_json();
-    if (!status_file.empty()) {
-      const std::string tmp = status_file + ".tmp";
-      std::ofstream(tmp) << status << '\n';
-      fs::rename(tmp, status_file);
-    }
-    std::cout << status << std::endl;
-    sim.run(g_stop);
+    run_simulator(std::move(o), args.status_file);
   } catch (const std::exception& e) {
     std::cerr << "wmaze-sim: " << e.what() << '\n';
     return 1;

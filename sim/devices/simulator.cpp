@@ -158,8 +158,17 @@ void Simulator::open_port(Device d) {
   p.fd_uart.emplace(p.pty.master_fd());
   if (d != Device::kPioneer || tcp_client_ < 0) p.uart->set_transport(&*p.fd_uart);
   p.back_at_wall_ms = -1;
-  p.unread_output = p.client_has_read = p.awaiting_response = false;
-  p.undrained_since_wall_ms = p.response_deadline_us = -1;
+  if (!qemu_) {  // the QEMU loop's holds outlive a reopen (advance_hold releases one whose pty went away)
+    p.pace = Pace::kClear;
+    p.unread_since_wall_ms = p.answer_deadline_us = -1;
+  }
+}
+
+void Simulator::reopen_ports(std::int64_t wall) {
+  for (int i = 0; i < kDeviceCount; ++i) {
+    const Port& p = ports_[static_cast<std::size_t>(i)];
+    if (p.back_at_wall_ms >= 0 && wall >= p.back_at_wall_ms) open_port(static_cast<Device>(i));
+  }
 }
 
 void Simulator::start() {
@@ -413,7 +422,8 @@ void Simulator::service_io_us(std::int64_t timeout_us) {
   for (const Client& c : control_clients_) fds.push_back({c.fd, POLLIN, 0});
   // A client's read of a pty wakes the max-speed clock (its events are consumed in run()).
   for (const Port& p : ports_)
-    if (p.pty.is_open() && p.pty.read_watch_fd() >= 0 && p.unread_output) fds.push_back({p.pty.read_watch_fd(), POLLIN, 0});
+    if (p.pty.is_open() && p.pty.read_watch_fd() >= 0 && (p.pace == Pace::kWritten || p.pace == Pace::kReading))
+      fds.push_back({p.pty.read_watch_fd(), POLLIN, 0});
   const std::size_t first_extra = fds.size();
   for (int fd : extra_poll_fds_) fds.push_back({fd, POLLIN, 0});
   extra_revents_.assign(extra_poll_fds_.size(), 0);
@@ -467,10 +477,7 @@ std::array<LinkCounts, kLockstepLinks> Simulator::lockstep_counts() const {
 void Simulator::run_lockstep(const std::atomic<bool>& stop) {
   while (!stop.load(std::memory_order_relaxed) && !quit_) {
     const std::int64_t wall = wall_ms();
-    for (int i = 0; i < kDeviceCount; ++i) {
-      Port& p = ports_[static_cast<std::size_t>(i)];
-      if (p.back_at_wall_ms >= 0 && wall >= p.back_at_wall_ms) open_port(static_cast<Device>(i));
-    }
+    reopen_ports(wall);
     for (Port& p : ports_) p.uart->prefetch();
     const std::array<LinkCounts, kLockstepLinks> counts = lockstep_counts();
     if (!lockstep_->in_step(counts, wall)) {
@@ -503,6 +510,90 @@ void Simulator::run_lockstep(const std::atomic<bool>& stop) {
   }
 }
 
+// One port's pacing moved on by what its client did since the last look (the table in simulator.hpp); lowers
+// wait_us to when the port should be looked at again.
+Simulator::Hold Simulator::advance_pace(int device, std::int64_t wall, std::int64_t& wait_us) {
+  Port& p = ports_[static_cast<std::size_t>(device)];
+  const bool on_pty = p.fd_uart && p.uart->transport() == &*p.fd_uart;
+  // A loopback TCP client: the kernel's view of its socket says what it has read (no wake-up event, so the loop
+  // polls for it every few microseconds).
+  const bool on_tcp = device == 0 && tcp_probe_ && tcp_uart_ && p.uart->transport() == &*tcp_uart_ &&
+                      tcp_probe_->available();
+  if ((!on_pty && !on_tcp) || !link_open(static_cast<Device>(device))) return Hold::kNone;
+  if (on_pty && p.pty.client_read() && p.pace == Pace::kWritten) p.pace = Pace::kReading;
+  if (p.pace == Pace::kWritten || p.pace == Pace::kReading) {
+    const bool read_all = on_tcp ? tcp_probe_->peer_has_read_all().value_or(true)
+                                 : p.pace == Pace::kReading && p.pty.unread_by_client() == 0;
+    if (!read_all) {
+      if (on_tcp) wait_us = std::min<std::int64_t>(wait_us, 20);
+      if (p.unread_since_wall_ms < 0) p.unread_since_wall_ms = wall;
+      return wall - p.unread_since_wall_ms >= 1000 ? Hold::kNone : Hold::kWait;  // 1 s: nobody reads this link
+    }
+    p.unread_since_wall_ms = -1;
+    p.pace = answers(device) ? Pace::kAnswering : Pace::kClear;
+  }
+  if (p.pace == Pace::kAnswering) {
+    const std::int64_t now_us = wall_us();
+    if (p.answer_deadline_us < 0) p.answer_deadline_us = now_us + options_.response_window_us;
+    if (!p.uart->readable() && now_us < p.answer_deadline_us) {
+      wait_us = std::min(wait_us, p.answer_deadline_us - now_us);
+      return Hold::kWait;
+    }
+    p.pace = Pace::kClear;
+    p.answer_deadline_us = -1;
+  }
+  return Hold::kLetRun;
+}
+
+// --speed max: the clock runs only while every listened-to port is clear; one that waits holds it; with none
+// listened to it follows the wall clock.
+Simulator::ClockStep Simulator::pace_clock(std::int64_t wall, std::int64_t& wait_us) {
+  bool listened = false;
+  bool waiting = false;
+  for (int i = 0; i < kDeviceCount; ++i) {
+    const Hold h = advance_pace(i, wall, wait_us);
+    listened = listened || h != Hold::kNone;
+    waiting = waiting || h == Hold::kWait;
+  }
+  if (!listened) return ClockStep::kFollowWall;
+  return waiting ? ClockStep::kWait : ClockStep::kRun;
+}
+
+// A few ms at once; stop as soon as something was written (bytes the client can read: a byte held back by a delay
+// fault is waited for once it goes out), so the next look waits for it.
+void Simulator::tick_until_written() {
+  service_io(0);
+  const std::array<std::uint64_t, kDeviceCount> out_before{ports_[0].uart->bytes_sent(), ports_[1].uart->bytes_sent()};
+  // Reads from before the next write do not count (consumed before it, as the client may be quick).
+  for (Port& p : ports_) p.pty.client_read();
+  for (int i = 0; i < 4; ++i) {
+    tick();
+    bool wrote = false;
+    for (std::size_t k = 0; k < ports_.size(); ++k) {
+      Port& p = ports_[k];
+      if (p.uart->bytes_sent() == out_before[k]) continue;
+      wrote = true;
+      p.pace = Pace::kWritten;
+      p.answer_deadline_us = -1;
+    }
+    if (wrote) break;
+  }
+}
+
+// Real time (or N x): tick until virtual time catches up with the wall clock, then sleep until the next ms.
+void Simulator::follow_wall(std::int64_t wall, double speed, WallAnchor& anchor) {
+  const double due = static_cast<double>(anchor.virtual_ms) + static_cast<double>(wall - anchor.wall_ms) * speed;
+  int ticks = 0;
+  while (static_cast<double>(now_ms_) < due && ticks < 2000) {
+    if (ticks % 8 == 0) service_io(0);
+    tick();
+    ++ticks;
+  }
+  if (ticks >= 2000) anchor = {wall_ms(), now_ms_};  // cannot keep up: drop the backlog instead of running ever later
+  const double ahead_ms = (static_cast<double>(now_ms_) + 1.0 - due) / speed;
+  service_io(std::clamp(static_cast<int>(std::ceil(ahead_ms)), 0, 20));
+}
+
 void Simulator::run(const std::atomic<bool>& stop) {
   if (qemu_) {
     run_qemu(stop);
@@ -514,105 +605,24 @@ void Simulator::run(const std::atomic<bool>& stop) {
   }
   const bool max_speed = options_.speed <= 0.0;
   const double speed = max_speed ? 1.0 : options_.speed;
-  // Real-time pacing: virtual time follows the wall clock x speed from an anchor, re-anchored when the
-  // max-speed loop falls back to real time.
-  std::int64_t anchor_wall = wall_ms();
-  std::uint32_t anchor_virtual = now_ms_;
+  WallAnchor anchor{wall_ms(), now_ms_};
   while (!stop.load(std::memory_order_relaxed) && !quit_) {
     const std::int64_t wall = wall_ms();
-    for (int i = 0; i < kDeviceCount; ++i) {
-      Port& p = ports_[static_cast<std::size_t>(i)];
-      if (p.back_at_wall_ms >= 0 && wall >= p.back_at_wall_ms) open_port(static_cast<Device>(i));
-    }
-    // --speed max: the clock runs only while every listening client has read all that was written to it
-    // (seen as an IN_ACCESS on the slave and an empty input queue) and, for the Pioneer, has had a moment to
-    // answer. A client that stops reading for a second no longer holds the clock (it runs on in real time).
-    bool paced = false;
-    bool drained = true;
-    std::int64_t wait_us = 1000;  // how long to sleep in poll() while waiting
-    if (max_speed) {
-      for (int i = 0; i < kDeviceCount; ++i) {
-        Port& p = ports_[static_cast<std::size_t>(i)];
-        const bool on_pty = p.fd_uart && p.uart->transport() == &*p.fd_uart;
-        // A loopback TCP client: the kernel's view of its socket says what it has read (no wake-up event, so
-        // the loop polls for it every few microseconds).
-        const bool on_tcp = i == 0 && tcp_probe_ && tcp_uart_ && p.uart->transport() == &*tcp_uart_ &&
-                            tcp_probe_->available();
-        if ((!on_pty && !on_tcp) || !link_open(static_cast<Device>(i))) continue;
-        if (on_pty && p.pty.client_read()) p.client_has_read = true;
-        if (p.unread_output) {
-          const bool read_all = on_tcp ? tcp_probe_->peer_has_read_all().value_or(true)
-                                       : p.client_has_read && p.pty.unread_by_client() == 0;
-          if (read_all) {
-            p.unread_output = false;
-            p.undrained_since_wall_ms = -1;
-          } else {
-            if (on_tcp) wait_us = std::min<std::int64_t>(wait_us, 20);
-            if (p.undrained_since_wall_ms < 0) p.undrained_since_wall_ms = wall;
-            if (wall - p.undrained_since_wall_ms >= 1000) continue;  // nobody reads this link
-            paced = true;
-            drained = false;
-            continue;
-          }
-        }
-        paced = true;
-        if (p.awaiting_response) {
-          const std::int64_t now_us = wall_us();
-          if (p.response_deadline_us < 0) p.response_deadline_us = now_us + options_.response_window_us;
-          if (p.uart->readable() || now_us >= p.response_deadline_us) {
-            p.awaiting_response = false;
-            p.response_deadline_us = -1;
-          } else {
-            drained = false;
-            wait_us = std::min(wait_us, p.response_deadline_us - now_us);
-          }
-        }
-      }
-    }
-    if (paced) {
-      if (drained) {
-        service_io(0);
-        // A few ms at once; stop as soon as something was written, so the next check waits for it.
-        // Bytes the client can read (a byte held back by a delay fault is waited for once it goes out).
-        const std::array<std::uint64_t, kDeviceCount> out_before{ports_[0].uart->bytes_sent(), ports_[1].uart->bytes_sent()};
-        // Reads from before the next write do not count (consumed before it, as the client may be quick).
-        for (Port& p : ports_) p.pty.client_read();
-        for (int i = 0; i < 4; ++i) {
-          tick();
-          bool wrote = false;
-          for (int k = 0; k < kDeviceCount; ++k) {
-            Port& p = ports_[static_cast<std::size_t>(k)];
-            if (p.uart->bytes_sent() == out_before[static_cast<std::size_t>(k)]) continue;
-            wrote = true;
-            p.client_has_read = false;
-            p.unread_output = true;
-            // Only the Pioneer is answered packet by packet; the IR board just reports.
-            p.awaiting_response = k == 0 && options_.response_window_us > 0;
-            p.response_deadline_us = -1;
-          }
-          if (wrote) break;
-        }
-      } else {
+    reopen_ports(wall);
+    std::int64_t wait_us = 1000;  // how long to sleep in poll() while a port waits
+    switch (max_speed ? pace_clock(wall, wait_us) : ClockStep::kFollowWall) {
+      case ClockStep::kRun:
+        tick_until_written();
+        anchor = {wall_ms(), now_ms_};
+        break;
+      case ClockStep::kWait:
         service_io_us(std::max<std::int64_t>(wait_us, 0));
-      }
-      anchor_wall = wall_ms();
-      anchor_virtual = now_ms_;
-      continue;
+        anchor = {wall_ms(), now_ms_};
+        break;
+      case ClockStep::kFollowWall:
+        follow_wall(wall, speed, anchor);
+        break;
     }
-    // Real time (or N x): tick until virtual time catches up with the wall clock, then sleep until the next ms.
-    const double due = static_cast<double>(anchor_virtual) + static_cast<double>(wall - anchor_wall) * speed;
-    int ticks = 0;
-    while (static_cast<double>(now_ms_) < due && ticks < 2000) {
-      if (ticks % 8 == 0) service_io(0);
-      tick();
-      ++ticks;
-    }
-    if (ticks >= 2000) {  // cannot keep up: drop the backlog instead of running ever later
-      anchor_wall = wall_ms();
-      anchor_virtual = now_ms_;
-    }
-    const double ahead_ms = (static_cast<double>(now_ms_) + 1.0 - due) / speed;
-    service_io(std::clamp(static_cast<int>(std::ceil(ahead_ms)), 0, 20));
   }
 }
 

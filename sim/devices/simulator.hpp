@@ -93,20 +93,49 @@ class Simulator {
   std::string control(const std::string& line);
 
  private:
+  // One port's pacing at --speed max: what the clock waits for from the port's client. The transitions, in one
+  // place (advance_pace(), and advance_hold() for the QEMU boards; docs/sil.md "Pacing at --speed max"):
+  //
+  //   state       event                                                    next
+  //   any         a tick wrote to the port (QEMU: the board sent a packet)  kWritten
+  //   any         the pty is opened again (host firmware)                  kClear
+  //   kWritten    the client read from the pty (IN_ACCESS on the slave)    kReading
+  //   kWritten    TCP: the peer has acknowledged every byte                kAnswering (Pioneer), kClear (IR board)
+  //   kReading    the pty's input queue is empty                           kAnswering (Pioneer), kClear (IR board)
+  //   kAnswering  the client wrote (QEMU: a frame arrived), or             kClear
+  //               response_window_us of wall time passed
+  //   kWritten,   1 s of wall time unread: nobody reads the link           host: stays, but no longer holds the
+  //   kReading                                                             clock; QEMU: kClear
+  //   kWritten,   QEMU: the link left its pty                              kClear
+  //   kReading
+  //
+  // kWritten, kReading and kAnswering hold the clock (QEMU: pause the board); kClear lets it run. The IR board just
+  // reports, so only the Pioneer is given a moment to answer (a host reacts to a SIP at once, and its command
+  // should land at the virtual time it was meant for).
+  enum class Pace : std::uint8_t { kClear, kWritten, kReading, kAnswering };
+  // What one port's pacing asks of the clock this turn.
+  enum class Hold : std::uint8_t { kNone, kLetRun, kWait };
+  // The clock at one turn of run()'s loop (pace_clock() chooses):
+  //   kFollowWall  --speed 1 or N, or --speed max with no port listened to (none open, or all unread for 1 s):
+  //                virtual time follows the wall clock x N (x 1) from an anchor, re-anchored after the other two
+  //   kRun         --speed max, every listened-to port kClear: up to 4 ticks, stopping at the first that writes
+  //   kWait        --speed max, a listened-to port kWritten, kReading or kAnswering: poll until it moves on
+  enum class ClockStep : std::uint8_t { kFollowWall, kRun, kWait };
+  // Virtual time at --speed 1 or N: now_ms_ is due to be virtual_ms + (wall - wall_ms) x speed.
+  struct WallAnchor {
+    std::int64_t wall_ms;
+    std::uint32_t virtual_ms;
+  };
+
   struct Port {
     Pty pty;
     std::optional<firmware::host::FdUart> fd_uart;
     std::unique_ptr<DeviceUart> uart;
     std::int64_t back_at_wall_ms = -1;  // hung up: reopen at this wall time
     std::uint32_t hang_ups = 0;
-    std::int64_t undrained_since_wall_ms = -1;
-    // Written since the client last read everything (--speed max holds the clock until it has).
-    bool unread_output = false;
-    bool client_has_read = false;
-    // Once the client has read what was written, give it a moment to answer (a host reacts to a SIP at once),
-    // so its command lands at the virtual time it was meant for: until this wall time in microseconds.
-    bool awaiting_response = false;
-    std::int64_t response_deadline_us = -1;
+    Pace pace = Pace::kClear;
+    std::int64_t unread_since_wall_ms = -1;  // kWritten, kReading: since when the output has waited unread
+    std::int64_t answer_deadline_us = -1;    // kAnswering: the end of the response window (set on its first look)
   };
   struct Client {
     int fd = -1;
@@ -114,6 +143,15 @@ class Simulator {
   };
 
   void open_port(Device d);
+  // Reopens the hung-up ports whose down time is over.
+  void reopen_ports(std::int64_t wall);
+  // --speed max: the Pioneer is given a moment to answer what it read (response_window_us > 0).
+  [[nodiscard]] bool answers(int device) const { return device == 0 && options_.response_window_us > 0; }
+  // The pacing machine (the table above): one port's transitions, the clock's step from all ports, and the steps.
+  Hold advance_pace(int device, std::int64_t wall, std::int64_t& wait_us);
+  ClockStep pace_clock(std::int64_t wall, std::int64_t& wait_us);
+  void tick_until_written();
+  void follow_wall(std::int64_t wall, double speed, WallAnchor& anchor);
   bool link_open(Device d) const;
   void service_io(int timeout_ms);
   void service_io_us(std::int64_t timeout_us);
@@ -126,6 +164,8 @@ class Simulator {
   // The processor-in-the-loop backend (simulator_qemu.cpp).
   void start_qemu();
   void run_qemu(const std::atomic<bool>& stop);
+  struct QemuHold;
+  bool advance_hold(int device, QemuHold& h, std::int64_t wall, std::int64_t now_us, std::int64_t& timeout_us);
   // --lockstep: the max-speed clock held by the host's reports instead of by what the ptys show.
   void run_lockstep(const std::atomic<bool>& stop);
   [[nodiscard]] std::array<LinkCounts, kLockstepLinks> lockstep_counts() const;

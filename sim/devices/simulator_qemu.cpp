@@ -23,34 +23,62 @@ void Simulator::start_qemu() {
   now_ms_ = qemu_->now_ms();
 }
 
+// --speed max: a board that sent its client a stream packet (SIP, IRSTATUS) is paused until the client has read
+// everything written to it and, for the Pioneer, sent its next command (or the response window passed): the port's
+// Pace (simulator.hpp) with the board's packets as the writes. Its QEMU keeps running for the few microseconds the
+// stop takes.
+struct Simulator::QemuHold {
+  std::uint64_t seen_packets = 0;
+  std::uint32_t frames_at_hold = 0;  // frames received from the client when the hold began
+};
+
+// One board's hold moved on (the table in simulator.hpp); true while the board should stay paused.
+bool Simulator::advance_hold(int device, QemuHold& h, std::int64_t wall, std::int64_t now_us, std::int64_t& timeout_us) {
+  Port& p = ports_[static_cast<std::size_t>(device)];
+  const bool on_pty = p.fd_uart && p.uart->transport() == &*p.fd_uart && p.pty.is_open();
+  if (qemu_->session_packets(device) != h.seen_packets) {
+    h.seen_packets = qemu_->session_packets(device);
+    if (on_pty && qemu_->session_open(device)) {
+      p.pace = Pace::kWritten;
+      p.unread_since_wall_ms = wall;
+      p.answer_deadline_us = -1;
+      h.frames_at_hold = qemu_->received(device).frames;
+    }
+  }
+  if (p.pace == Pace::kWritten || p.pace == Pace::kReading) {
+    if (!on_pty) {
+      p.pace = Pace::kClear;
+    } else {
+      if (p.pty.client_read() && p.pace == Pace::kWritten) p.pace = Pace::kReading;
+      if (p.pace == Pace::kReading && p.pty.unread_by_client() == 0) {
+        p.pace = answers(device) ? Pace::kAnswering : Pace::kClear;
+      } else if (wall - p.unread_since_wall_ms >= 1000) {  // nobody reads this link: it no longer holds the board
+        p.pace = Pace::kClear;
+      }
+    }
+  }
+  if (p.pace == Pace::kAnswering) {
+    if (p.answer_deadline_us < 0) p.answer_deadline_us = now_us + options_.response_window_us;
+    if (qemu_->received(device).frames > h.frames_at_hold || now_us >= p.answer_deadline_us) {
+      p.pace = Pace::kClear;
+    } else {
+      timeout_us = std::min(timeout_us, std::max<std::int64_t>(p.answer_deadline_us - now_us, 0));
+    }
+  }
+  return p.pace != Pace::kClear;
+}
+
 void Simulator::run_qemu(const std::atomic<bool>& stop) {
   const bool max_speed = options_.speed <= 0.0;
-  // --speed max: a board that sent its client a stream packet (SIP, IRSTATUS) is paused until the client has read
-  // everything written to it and, for the Pioneer, sent its next command (or the response window passed). Its QEMU
-  // keeps running for the few microseconds the stop takes. The IR board is also held within 20 ms of the ARCOS
-  // board's time (and the ARCOS board within 100 ms of the IR board's), since the two QEMUs warp independently.
-  struct Hold {
-    std::uint64_t seen_packets = 0;
-    bool waiting_read = false;
-    bool awaiting_response = false;
-    std::int64_t since_wall_ms = -1;
-    std::int64_t response_deadline_us = -1;
-    std::uint32_t frames_at_hold = 0;
-  };
-  std::array<Hold, kDeviceCount> holds{};
+  std::array<QemuHold, kDeviceCount> holds{};
   std::int64_t timeout_us = 1000;
   while (!stop.load(std::memory_order_relaxed) && !quit_) {
     const std::int64_t wall = wall_ms();
-    for (int i = 0; i < kDeviceCount; ++i) {
-      Port& p = ports_[static_cast<std::size_t>(i)];
-      if (p.back_at_wall_ms >= 0 && wall >= p.back_at_wall_ms) open_port(static_cast<Device>(i));
-    }
-    for (int i = 0; i < kDeviceCount; ++i) ports_[static_cast<std::size_t>(i)].unread_output = holds[static_cast<std::size_t>(i)].waiting_read;
+    reopen_ports(wall);
     service_io_us(timeout_us);
     // Reads from before this round's writes do not count.
-    for (int i = 0; i < kDeviceCount; ++i) {
-      if (!holds[static_cast<std::size_t>(i)].waiting_read && ports_[static_cast<std::size_t>(i)].pty.is_open())
-        ports_[static_cast<std::size_t>(i)].pty.client_read();
+    for (Port& p : ports_) {
+      if (p.pace != Pace::kWritten && p.pace != Pace::kReading && p.pty.is_open()) p.pty.client_read();
     }
     qemu_->service();
     now_ms_ = qemu_->now_ms();
@@ -59,43 +87,10 @@ void Simulator::run_qemu(const std::atomic<bool>& stop) {
 
     std::array<bool, kDeviceCount> pause{};
     const std::int64_t now_us = wall_us();
-    for (int i = 0; i < kDeviceCount; ++i) {
-      Port& p = ports_[static_cast<std::size_t>(i)];
-      Hold& h = holds[static_cast<std::size_t>(i)];
-      const bool on_pty = p.fd_uart && p.uart->transport() == &*p.fd_uart && p.pty.is_open();
-      if (qemu_->session_packets(i) != h.seen_packets) {
-        h.seen_packets = qemu_->session_packets(i);
-        if (on_pty && qemu_->session_open(i)) {
-          h.waiting_read = true;
-          p.client_has_read = false;
-          h.since_wall_ms = wall;
-          h.awaiting_response = i == 0 && options_.response_window_us > 0;
-          h.response_deadline_us = -1;
-          h.frames_at_hold = qemu_->received(i).frames;
-        }
-      }
-      if (h.waiting_read) {
-        if (!on_pty) {
-          h.waiting_read = h.awaiting_response = false;
-        } else {
-          if (p.pty.client_read()) p.client_has_read = true;
-          if (p.client_has_read && p.pty.unread_by_client() == 0) {
-            h.waiting_read = false;
-          } else if (wall - h.since_wall_ms >= 1000) {  // nobody reads this link: it no longer holds the board
-            h.waiting_read = h.awaiting_response = false;
-          }
-        }
-      }
-      if (!h.waiting_read && h.awaiting_response) {
-        if (h.response_deadline_us < 0) h.response_deadline_us = now_us + options_.response_window_us;
-        if (qemu_->received(i).frames > h.frames_at_hold || now_us >= h.response_deadline_us) {
-          h.awaiting_response = false;
-        } else {
-          timeout_us = std::min(timeout_us, std::max<std::int64_t>(h.response_deadline_us - now_us, 0));
-        }
-      }
-      pause[static_cast<std::size_t>(i)] = h.waiting_read || h.awaiting_response;
-    }
+    for (int i = 0; i < kDeviceCount; ++i)
+      pause[static_cast<std::size_t>(i)] = advance_hold(i, holds[static_cast<std::size_t>(i)], wall, now_us, timeout_us);
+    // The two QEMUs warp independently: the IR board is held within 20 ms of the ARCOS board's time, and the ARCOS
+    // board within 100 ms of the IR board's.
     if (qemu_->has_time(0) && qemu_->has_time(1)) {
       const auto ir_ahead = static_cast<std::int32_t>(qemu_->board_ms(1) - qemu_->board_ms(0));
       if (ir_ahead > 20) pause[1] = true;

@@ -35,6 +35,11 @@ struct Renderer::CameraData {
   std::vector<float> row_gain;
 
   CameraData(const Camera& c, const Lens& l) : camera(c), lens(c, l) {}
+  // The steps of the constructor's set-up, in order (defined below, after the margins).
+  void fit_canvas();
+  void build_remap();
+  void build_noise(double sigma, std::size_t camera_index);
+  void build_vignette(double vignetting);
 };
 
 namespace {
@@ -105,6 +110,98 @@ struct Column {
 
 }  // namespace
 
+// The canvas must hold every ray the distorted image sees: undistort the image's outer border.
+void Renderer::CameraData::fit_canvas() {
+  const cv::Size size = lens.image_size();
+  const double w = size.width;
+  const double h = size.height;
+  std::vector<cv::Point2d> border;
+  for (double u = -0.5; u <= w - 0.5; u += 1.0) {
+    border.push_back({u, -0.5});
+    border.push_back({u, h - 0.5});
+  }
+  for (double v = -0.5; v <= h - 0.5; v += 1.0) {
+    border.push_back({-0.5, v});
+    border.push_back({w - 0.5, v});
+  }
+  const std::vector<cv::Point2d> rays = lens.undistort(border);
+  x_min = x_max = rays.front().x;
+  y_min = y_max = rays.front().y;
+  for (const cv::Point2d& r : rays) {
+    x_min = std::min(x_min, r.x);
+    x_max = std::max(x_max, r.x);
+    y_min = std::min(y_min, r.y);
+    y_max = std::max(y_max, r.y);
+  }
+  focal_px = lens.camera_matrix()(0, 0);
+  const double f = focal_px;
+  origin_x = -f * x_min + kCanvasMargin;
+  origin_y = -f * y_min + kCanvasMargin;
+  canvas_size = cv::Size(static_cast<int>(std::ceil(f * (x_max - x_min))) + 2 * kCanvasMargin + 1,
+                         static_cast<int>(std::ceil(f * (y_max - y_min))) + 2 * kCanvasMargin + 1);
+  x_min = -origin_x / f;
+  x_max = (canvas_size.width - 1 - origin_x) / f;
+  y_min = -origin_y / f;
+  y_max = (canvas_size.height - 1 - origin_y) / f;
+}
+
+// The image -> canvas remap (fixed point), and how many canvas rows the first r image rows need.
+void Renderer::CameraData::build_remap() {
+  const cv::Size size = lens.image_size();
+  const double f = focal_px;
+  std::vector<cv::Point2d> pixels;
+  pixels.reserve(static_cast<std::size_t>(size.area()));
+  for (int v = 0; v < size.height; ++v) {
+    for (int u = 0; u < size.width; ++u) pixels.push_back({static_cast<double>(u), static_cast<double>(v)});
+  }
+  const std::vector<cv::Point2d> normalised = lens.undistort(pixels);
+  cv::Mat map(size, CV_32FC2);
+  for (int v = 0; v < size.height; ++v) {
+    auto* row = map.ptr<cv::Vec2f>(v);
+    for (int u = 0; u < size.width; ++u) {
+      const cv::Point2d& n = normalised[static_cast<std::size_t>(v * size.width + u)];
+      // Swapped: the canvas is stored transposed.
+      row[u] = cv::Vec2f(static_cast<float>(f * n.y + origin_y), static_cast<float>(f * n.x + origin_x));
+    }
+  }
+  cv::convertMaps(map, cv::noArray(), map_xy, map_frac, CV_16SC2);
+  canvas_rows_for.assign(static_cast<std::size_t>(size.height) + 1, 0);
+  int need = 0;
+  for (int v = 0; v < size.height; ++v) {
+    const auto* row = map.ptr<cv::Vec2f>(v);
+    for (int u = 0; u < size.width; ++u) need = std::max(need, static_cast<int>(std::ceil(row[u][0])) + 2);
+    canvas_rows_for[static_cast<std::size_t>(v) + 1] = std::min(need, canvas_size.height);
+  }
+}
+
+// One Gaussian field per camera, drawn once from a fixed seed; each frame reads it at an offset and a sign drawn
+// from the caller's stream. Spatially white; successive frames see shifted copies, which the pipeline (one frame
+// at a time) cannot tell from fresh draws, at a fraction of the cost.
+void Renderer::CameraData::build_noise(double sigma, std::size_t camera_index) {
+  const cv::Size size = lens.image_size();
+  cv::Mat field(size.height + kNoiseMargin, size.width + kNoiseMargin, CV_32FC3);
+  cv::RNG fixed(0x5EED0000ULL + camera_index);
+  fixed.fill(field, cv::RNG::NORMAL, 0.0, sigma);
+  field.convertTo(noise, CV_16SC3);
+}
+
+void Renderer::CameraData::build_vignette(double vignetting) {
+  const cv::Size size = lens.image_size();
+  const cv::Matx33d& k = lens.camera_matrix();
+  const double w = size.width;
+  const double h = size.height;
+  vignette.create(size, CV_32F);
+  const double rmax2 = (0.5 * w) * (0.5 * w) + (0.5 * h) * (0.5 * h);
+  for (int v = 0; v < size.height; ++v) {
+    auto* row = vignette.ptr<float>(v);
+    for (int u = 0; u < size.width; ++u) {
+      const double du = u - k(0, 2);
+      const double dv = v - k(1, 2);
+      row[u] = static_cast<float>(1.0 - vignetting * (du * du + dv * dv) / rmax2);
+    }
+  }
+}
+
 Renderer::Renderer(const Scenario& scenario) : scenario_(scenario), params_(scenario.render), finder_(scenario_) {
   for (std::size_t w = 0; w < scenario_.walls.size(); ++w) {
     const Wall& wall = scenario_.walls[w];
@@ -128,81 +225,10 @@ Renderer::Renderer(const Scenario& scenario) : scenario_(scenario), params_(scen
       throw ScenarioError(scenario_.source + ": render.lens: the distortion model folds over inside the image of camera " +
                           std::to_string(c) + "; reduce the coefficients");
     }
-    // The canvas must hold every ray the distorted image sees: undistort the image's outer border.
-    std::vector<cv::Point2d> border;
-    const double w = size.width;
-    const double h = size.height;
-    for (double u = -0.5; u <= w - 0.5; u += 1.0) {
-      border.push_back({u, -0.5});
-      border.push_back({u, h - 0.5});
-    }
-    for (double v = -0.5; v <= h - 0.5; v += 1.0) {
-      border.push_back({-0.5, v});
-      border.push_back({w - 0.5, v});
-    }
-    const std::vector<cv::Point2d> rays = lens.undistort(border);
-    cam->x_min = cam->x_max = rays.front().x;
-    cam->y_min = cam->y_max = rays.front().y;
-    for (const cv::Point2d& r : rays) {
-      cam->x_min = std::min(cam->x_min, r.x);
-      cam->x_max = std::max(cam->x_max, r.x);
-      cam->y_min = std::min(cam->y_min, r.y);
-      cam->y_max = std::max(cam->y_max, r.y);
-    }
-    cam->focal_px = k(0, 0);
-    const double f = cam->focal_px;
-    cam->origin_x = -f * cam->x_min + kCanvasMargin;
-    cam->origin_y = -f * cam->y_min + kCanvasMargin;
-    cam->canvas_size = cv::Size(static_cast<int>(std::ceil(f * (cam->x_max - cam->x_min))) + 2 * kCanvasMargin + 1,
-                                static_cast<int>(std::ceil(f * (cam->y_max - cam->y_min))) + 2 * kCanvasMargin + 1);
-    cam->x_min = -cam->origin_x / f;
-    cam->x_max = (cam->canvas_size.width - 1 - cam->origin_x) / f;
-    cam->y_min = -cam->origin_y / f;
-    cam->y_max = (cam->canvas_size.height - 1 - cam->origin_y) / f;
-
-    std::vector<cv::Point2d> pixels;
-    pixels.reserve(static_cast<std::size_t>(size.area()));
-    for (int v = 0; v < size.height; ++v) {
-      for (int u = 0; u < size.width; ++u) pixels.push_back({static_cast<double>(u), static_cast<double>(v)});
-    }
-    const std::vector<cv::Point2d> normalised = lens.undistort(pixels);
-    cv::Mat map(size, CV_32FC2);
-    for (int v = 0; v < size.height; ++v) {
-      auto* row = map.ptr<cv::Vec2f>(v);
-      for (int u = 0; u < size.width; ++u) {
-        const cv::Point2d& n = normalised[static_cast<std::size_t>(v * size.width + u)];
-        // Swapped: the canvas is stored transposed.
-        row[u] = cv::Vec2f(static_cast<float>(f * n.y + cam->origin_y), static_cast<float>(f * n.x + cam->origin_x));
-      }
-    }
-    cv::convertMaps(map, cv::noArray(), cam->map_xy, cam->map_frac, CV_16SC2);
-    cam->canvas_rows_for.assign(static_cast<std::size_t>(size.height) + 1, 0);
-    int need = 0;
-    for (int v = 0; v < size.height; ++v) {
-      const auto* row = map.ptr<cv::Vec2f>(v);
-      for (int u = 0; u < size.width; ++u) need = std::max(need, static_cast<int>(std::ceil(row[u][0])) + 2);
-      cam->canvas_rows_for[static_cast<std::size_t>(v) + 1] = std::min(need, cam->canvas_size.height);
-    }
-    if (params_.noise_sigma > 0.0) {
-      // One Gaussian field per camera, drawn once from a fixed seed; each frame reads it at an offset and a
-      // sign drawn from the caller's stream. Spatially white; successive frames see shifted copies, which the
-      // pipeline (one frame at a time) cannot tell from fresh draws, at a fraction of the cost.
-      cv::Mat field(size.height + kNoiseMargin, size.width + kNoiseMargin, CV_32FC3);
-      cv::RNG fixed(0x5EED0000ULL + c);
-      fixed.fill(field, cv::RNG::NORMAL, 0.0, params_.noise_sigma);
-      field.convertTo(cam->noise, CV_16SC3);
-    }
-
-    cam->vignette.create(size, CV_32F);
-    const double rmax2 = (0.5 * w) * (0.5 * w) + (0.5 * h) * (0.5 * h);
-    for (int v = 0; v < size.height; ++v) {
-      auto* row = cam->vignette.ptr<float>(v);
-      for (int u = 0; u < size.width; ++u) {
-        const double du = u - k(0, 2);
-        const double dv = v - k(1, 2);
-        row[u] = static_cast<float>(1.0 - params_.vignetting * (du * du + dv * dv) / rmax2);
-      }
-    }
+    cam->fit_canvas();
+    cam->build_remap();
+    if (params_.noise_sigma > 0.0) cam->build_noise(params_.noise_sigma, c);
+    cam->build_vignette(params_.vignetting);
     cam->canvas.create(cam->canvas_size.width, cam->canvas_size.height, CV_8UC3);  // transposed
     cameras_.push_back(std::move(cam));
   }

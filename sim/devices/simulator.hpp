@@ -100,7 +100,7 @@ class Simulator {
   //   any         a tick wrote to the port (QEMU: the board sent a packet)  kWritten
   //   any         the pty is opened again (host firmware)                  kClear
   //   kWritten    the client read from the pty (IN_ACCESS on the slave)    kReading
-  //   kWritten    TCP: the peer has acknowledged every byte                kAnswering (Pioneer), kClear (IR board)
+  //   kWritten    TCP: the peer has read every byte (TcpReadProbe)         kAnswering (Pioneer), kClear (IR board)
   //   kReading    the pty's input queue is empty                           kAnswering (Pioneer), kClear (IR board)
   //   kAnswering  the client wrote (QEMU: a frame arrived), or             kClear
   //               response_window_us of wall time passed

@@ -48,6 +48,11 @@ ShardFolder load(const fs::path& folder) {
     throw UsageError("merge: " + folder.string() + ": not a journaled run folder (no journal/command.json)");
   }
   s.command = read_json(journal_files::command(folder), folder);
+  if (s.command.value("format", "") != journal_files::format()) {
+    throw UsageError("merge: " + folder.string() + ": its journal is of format " +
+                     s.command.value("format", nlohmann::json()).dump() + ", this build reads \"" +
+                     journal_files::format() + "\" only (merge it with the build that wrote it)");
+  }
   s.shard = {s.command.at("shard").at("index").get<int>(), s.command.at("shard").at("count").get<int>()};
   for (const auto& entry : fs::directory_iterator(journal_files::dir(folder))) {
     const fs::path& p = entry.path();
@@ -135,10 +140,10 @@ int merge(const MergeArgs& a) {
       std::size_t own = 0;
       for (std::size_t u = 0; u < units; ++u) own += u % static_cast<std::size_t>(count) == static_cast<std::size_t>(s.shard.index) ? 1 : 0;
       std::size_t held = 0;
-      for (const std::string& payload : JournalLog::read_valid(journal_files::log(s.folder, name), false)) {
-        const nlohmann::json j = nlohmann::json::parse(payload);
-        const auto c = j.at("cell").get<std::size_t>();
-        const auto t = j.at("trial").get<std::size_t>();
+      for (std::string& payload : JournalLog::read_valid(journal_files::log(s.folder, name), false)) {
+        const TrialRecord r = read_trial_record(payload);
+        const auto c = static_cast<std::size_t>(r.cell);
+        const auto t = static_cast<std::size_t>(r.trial);
         if (c >= cells.size() || t >= cells[c].at("trials").get<std::size_t>()) {
           throw UsageError("merge: " + s.folder.string() + ": stage " + name + " holds a record of cell " +
                            std::to_string(c) + " trial " + std::to_string(t) + " that the run does not have");
@@ -150,7 +155,7 @@ int merge(const MergeArgs& a) {
         }
         if (!seen[u]) ++held;
         seen[u] = true;
-        ordered[u] = payload;
+        ordered[u] = std::move(payload);
       }
       if (held < own) {
         throw UsageError("merge: shard " + s.shard.text() + " (" + s.folder.string() + ") is partial: " +

@@ -1,9 +1,6 @@
 // Durable files and the append-only journal of a run folder.
 #include "journal.hpp"
 
-#include <fmt/compile.h>
-#include <fmt/format.h>
-
 #include <fcntl.h>
 #include <sys/uio.h>
 #include <unistd.h>
@@ -16,7 +13,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
-#include <iterator>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -37,12 +34,12 @@ void write_all(int fd, std::string_view bytes, const std::filesystem::path& p) {
   }
 }
 
-// head, payload and a newline in one writev (a short write is continued): no copy of the record to join them.
-void write_line(int fd, std::string_view head, std::string_view payload, const std::filesystem::path& p) {
-  std::array<std::string_view, 3> parts{head, payload, std::string_view("\n")};
+// The header and the payload in one writev (a short write is continued): no copy of the record to join them.
+void write_record(int fd, std::string_view head, std::string_view payload, const std::filesystem::path& p) {
+  std::array<std::string_view, 2> parts{head, payload};
   std::size_t first = 0;
   while (first < parts.size()) {
-    std::array<iovec, 3> iov{};
+    std::array<iovec, 2> iov{};
     int n = 0;
     for (std::size_t k = first; k < parts.size(); ++k) {
       iov[static_cast<std::size_t>(n++)] = {const_cast<char*>(parts[k].data()), parts[k].size()};
@@ -56,29 +53,29 @@ void write_line(int fd, std::string_view head, std::string_view payload, const s
   }
 }
 
+// A record's header: the payload's length and the CRC-32 of that length and the payload, 4 bytes each, little-endian.
+std::array<char, JournalLog::kHeaderBytes> record_header(std::string_view payload) {
+  std::array<char, JournalLog::kHeaderBytes> h{};
+  const auto length = static_cast<std::uint32_t>(payload.size());
+  for (unsigned k = 0; k < 4; ++k) h[k] = static_cast<char>((length >> (8U * k)) & 0xFFU);
+  uLong c = ::crc32_z(0L, Z_NULL, 0);
+  c = ::crc32_z(c, reinterpret_cast<const Bytef*>(h.data()), 4);
+  c = ::crc32_z(c, reinterpret_cast<const Bytef*>(payload.data()), payload.size());
+  for (unsigned k = 0; k < 4; ++k) h[4 + k] = static_cast<char>((static_cast<std::uint32_t>(c) >> (8U * k)) & 0xFFU);
+  return h;
+}
+
+std::uint32_t le32(const char* p) {
+  std::uint32_t v = 0;
+  for (unsigned k = 0; k < 4; ++k) v |= static_cast<std::uint32_t>(static_cast<std::uint8_t>(p[k])) << (8U * k);
+  return v;
+}
+
 void sync_folder(const std::filesystem::path& folder) {
   const int fd = ::open(folder.empty() ? "." : folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
   if (fd < 0) return;  // the rename is done; only its durability across a power cut is weaker
   ::fsync(fd);
   ::close(fd);
-}
-
-// A double of a record: a number, or (NaN, the infinities) its bits in hex.
-double real(const nlohmann::json& j) {
-  if (j.is_string()) {
-    const std::string s = j.get<std::string>();
-    if (s.size() != 16 || s.find_first_not_of("0123456789abcdef") != std::string::npos) {
-      throw std::runtime_error("journal record: \"" + s + "\" is not the bits of a double");
-    }
-    return std::bit_cast<double>(static_cast<std::uint64_t>(std::stoull(s, nullptr, 16)));
-  }
-  if (!j.is_number()) throw std::runtime_error("journal record: " + j.dump() + " is not a number");
-  return j.get<double>();
-}
-
-experiment::Phase phase_of(int p) {
-  if (p < 0 || p > 2) throw std::runtime_error("journal record: phase " + std::to_string(p) + " out of range");
-  return static_cast<experiment::Phase>(p);
 }
 
 }  // namespace
@@ -140,115 +137,230 @@ std::string read_file(const std::filesystem::path& path) {
   return s.str();
 }
 
-nlohmann::json trial_to_json(const experiment::TrialResult& t) { return nlohmann::json::parse(trial_record(t)); }
-
 namespace {
-// A double as trial_record writes it: fmt's shortest form reads back (strtod) to the same bits; NaN and the
-// infinities as their bits in hex, quoted.
-void put(fmt::memory_buffer& out, double v) {
-  if (std::isfinite(v)) {
-    const std::size_t start = out.size();
-    fmt::format_to(std::back_inserter(out), FMT_COMPILE("{}"), v);
-    // "5" or "-0" would read back as an integer (and -0 as +0): keep it a real number.
-    bool real = false;
-    for (std::size_t k = start; k < out.size() && !real; ++k) real = out[k] == '.' || out[k] == 'e';
-    if (!real) out.append(std::string_view(".0"));
-  } else {
-    fmt::format_to(std::back_inserter(out), FMT_COMPILE("\"{:016x}\""), std::bit_cast<std::uint64_t>(v));
+
+// The record's bytes: unsigned varints (7 bits a byte, low first), signed ones zigzagged, and each double as an
+// even varint (its value doubled, zigzagged) when it is a whole number of at most 2^53 in size, which most starts
+// and rewards are, else 1 and its 8 bytes (little-endian), which keeps fractions, -0, NaN and infinities exact.
+class RecordWriter {
+ public:
+  explicit RecordWriter(std::string& out) : out_(out) {}
+  void natural(std::uint64_t v) {
+    while (v >= 0x80U) {
+      out_.push_back(static_cast<char>((v & 0x7FU) | 0x80U));
+      v >>= 7U;
+    }
+    out_.push_back(static_cast<char>(v));
   }
-}
-void put(fmt::memory_buffer& out, const std::string& text) {
-  const std::string quoted = nlohmann::json(text).dump();
-  out.append(quoted.data(), quoted.data() + quoted.size());
-}
+  void integer(std::int64_t v) { natural((static_cast<std::uint64_t>(v) << 1U) ^ static_cast<std::uint64_t>(v >> 63)); }
+  void byte(int v) { out_.push_back(static_cast<char>(v)); }
+  void real(double v) {
+    constexpr double kWhole = 9007199254740992.0;  // 2^53: every integer up to it is a double
+    if (v >= -kWhole && v <= kWhole && static_cast<double>(static_cast<std::int64_t>(v)) == v &&
+        !(v == 0.0 && std::signbit(v))) {
+      const auto i = static_cast<std::int64_t>(v);
+      natural(((static_cast<std::uint64_t>(i) << 1U) ^ static_cast<std::uint64_t>(i >> 63)) << 1U);
+      return;
+    }
+    out_.push_back(1);
+    const auto bits = std::bit_cast<std::uint64_t>(v);
+    for (unsigned k = 0; k < 8; ++k) out_.push_back(static_cast<char>((bits >> (8U * k)) & 0xFFU));
+  }
+  void text(const std::string& s) {
+    natural(s.size());
+    out_.append(s);
+  }
+
+ private:
+  std::string& out_;
+};
+
+class RecordReader {
+ public:
+  explicit RecordReader(std::string_view in) : in_(in) {}
+  std::uint64_t natural() {
+    std::uint64_t v = 0;
+    for (unsigned shift = 0;; shift += 7) {
+      if (shift > 63) bad("a number longer than 64 bits");
+      const auto b = static_cast<std::uint8_t>(next());
+      v |= static_cast<std::uint64_t>(b & 0x7FU) << shift;
+      if ((b & 0x80U) == 0) return v;
+    }
+  }
+  std::int64_t integer() {
+    const std::uint64_t u = natural();
+    return static_cast<std::int64_t>(u >> 1U) ^ -static_cast<std::int64_t>(u & 1U);
+  }
+  int whole(const char* what) {
+    const std::int64_t v = integer();
+    if (v < std::numeric_limits<int>::min() || v > std::numeric_limits<int>::max()) {
+      bad(std::string(what) + " " + std::to_string(v) + " out of range");
+    }
+    return static_cast<int>(v);
+  }
+  // How many of something follow, each at least one byte: more than the bytes left is a broken record.
+  std::size_t count(const char* what) {
+    const std::uint64_t n = natural();
+    if (n > in_.size() - at_) bad(std::string("a count of ") + std::to_string(n) + " " + what + " beyond its end");
+    return static_cast<std::size_t>(n);
+  }
+  experiment::Phase phase() {
+    const int p = static_cast<std::uint8_t>(next());
+    if (p > 2) bad("phase " + std::to_string(p) + " out of range");
+    return static_cast<experiment::Phase>(p);
+  }
+  bool flag() {
+    const int f = static_cast<std::uint8_t>(next());
+    if (f > 1) bad("a flag of " + std::to_string(f));
+    return f == 1;
+  }
+  double real() {
+    const std::uint64_t u = natural();
+    if (u == 1) {
+      if (in_.size() - at_ < 8) bad("cut short");
+      std::uint64_t bits = 0;
+      for (unsigned k = 0; k < 8; ++k) bits |= static_cast<std::uint64_t>(static_cast<std::uint8_t>(in_[at_++])) << (8U * k);
+      return std::bit_cast<double>(bits);
+    }
+    if ((u & 1U) != 0) bad("a number tagged " + std::to_string(u & 0xFFU));
+    const std::uint64_t z = u >> 1U;
+    const std::int64_t i = static_cast<std::int64_t>(z >> 1U) ^ -static_cast<std::int64_t>(z & 1U);
+    if (i < -(std::int64_t{1} << 53) || i > (std::int64_t{1} << 53)) bad("a whole number beyond 2^53");
+    return static_cast<double>(i);
+  }
+  std::string text() {
+    const std::size_t n = count("bytes of text");
+    std::string s(in_.substr(at_, n));
+    at_ += n;
+    return s;
+  }
+  void end() const {
+    if (at_ != in_.size()) bad(std::to_string(in_.size() - at_) + " bytes after its end");
+  }
+
+ private:
+  char next() {
+    if (at_ >= in_.size()) bad("cut short");
+    return in_[at_++];
+  }
+  [[noreturn]] static void bad(const std::string& what) { throw std::runtime_error("journal record: " + what); }
+  std::string_view in_;
+  std::size_t at_ = 0;
+};
+
 }  // namespace
 
-std::string trial_record(const experiment::TrialResult& t, const std::string& prefix) {
-  // Written by hand (not through a JSON tree): this runs once per trial on the trial's own thread.
-  fmt::memory_buffer out;
-  out.push_back('{');
-  out.append(prefix.data(), prefix.data() + prefix.size());
-  fmt::format_to(std::back_inserter(out), FMT_COMPILE("\"episodes\":["));
-  for (std::size_t i = 0; i < t.episodes.size(); ++i) {
-    const experiment::EpisodeRecord& e = t.episodes[i];
-    fmt::format_to(std::back_inserter(out), FMT_COMPILE("{}[{},{},{},{},"), i > 0 ? "," : "", e.trial, static_cast<int>(e.phase),
-                   e.episode, e.start_index);
-    put(out, e.start.x_m);
-    out.push_back(',');
-    put(out, e.start.y_m);
-    out.push_back(',');
-    put(out, e.start.heading_rad);
-    fmt::format_to(std::back_inserter(out), FMT_COMPILE(",{},{},"), e.moves, e.found);
-    put(out, e.total_reward);
-    fmt::format_to(std::back_inserter(out), FMT_COMPILE(",{},{},{}]"), e.obstacles, e.empty_choices, e.goal_segment);
+void trial_record(int cell, int trial, const experiment::TrialResult& t, std::string& out) {
+  out.clear();
+  // About 26 bytes an episode in a sweep (its ints one byte each, most doubles one or two): one allocation.
+  std::size_t bytes = 16 + 40 * t.episodes.size();
+  for (const experiment::RecordedPath& p : t.paths) bytes += 32 + 30 * p.poses.size();
+  for (const experiment::EpisodeRedo& r : t.redos) bytes += 16 + r.reason.size();
+  out.reserve(bytes);
+  RecordWriter w(out);
+  w.natural(static_cast<std::uint64_t>(cell));
+  w.natural(static_cast<std::uint64_t>(trial));
+  w.natural(t.episodes.size());
+  for (const experiment::EpisodeRecord& e : t.episodes) {
+    w.integer(e.trial);
+    w.byte(static_cast<int>(e.phase));
+    w.integer(e.episode);
+    w.integer(e.start_index);
+    w.real(e.start.x_m);
+    w.real(e.start.y_m);
+    w.real(e.start.heading_rad);
+    w.integer(e.moves);
+    w.byte(e.found ? 1 : 0);
+    w.real(e.total_reward);
+    w.integer(e.obstacles);
+    w.integer(e.empty_choices);
+    w.integer(e.goal_segment);
   }
-  fmt::format_to(std::back_inserter(out), FMT_COMPILE("],\"redos\":["));
-  for (std::size_t i = 0; i < t.redos.size(); ++i) {
-    const experiment::EpisodeRedo& r = t.redos[i];
-    fmt::format_to(std::back_inserter(out), FMT_COMPILE("{}[{},{},{},"), i > 0 ? "," : "", r.trial, static_cast<int>(r.phase), r.episode);
-    put(out, r.reason);
-    out.push_back(']');
+  w.natural(t.redos.size());
+  for (const experiment::EpisodeRedo& r : t.redos) {
+    w.integer(r.trial);
+    w.byte(static_cast<int>(r.phase));
+    w.integer(r.episode);
+    w.text(r.reason);
   }
-  fmt::format_to(std::back_inserter(out), FMT_COMPILE("],\"paths\":["));
-  for (std::size_t i = 0; i < t.paths.size(); ++i) {
-    const experiment::RecordedPath& p = t.paths[i];
-    fmt::format_to(std::back_inserter(out), FMT_COMPILE("{}[{},{},{},"), i > 0 ? "," : "", p.trial, static_cast<int>(p.phase), p.episode);
-    put(out, p.goal_x_m);
-    out.push_back(',');
-    put(out, p.goal_y_m);
-    fmt::format_to(std::back_inserter(out), FMT_COMPILE(",{},{},["), p.moves, p.found);
-    for (std::size_t k = 0; k < p.poses.size(); ++k) {
-      if (k > 0) out.push_back(',');
-      out.push_back('[');
-      put(out, p.poses[k].x_m);
-      out.push_back(',');
-      put(out, p.poses[k].y_m);
-      out.push_back(',');
-      put(out, p.poses[k].heading_rad);
-      out.push_back(']');
+  w.natural(t.paths.size());
+  for (const experiment::RecordedPath& p : t.paths) {
+    w.integer(p.trial);
+    w.byte(static_cast<int>(p.phase));
+    w.integer(p.episode);
+    w.real(p.goal_x_m);
+    w.real(p.goal_y_m);
+    w.integer(p.moves);
+    w.byte(p.found ? 1 : 0);
+    w.natural(p.poses.size());
+    for (const experiment::Pose& q : p.poses) {
+      w.real(q.x_m);
+      w.real(q.y_m);
+      w.real(q.heading_rad);
     }
-    out.append(std::string_view("]]"));
   }
-  out.append(std::string_view("]}"));
-  return fmt::to_string(out);
 }
 
-experiment::TrialResult trial_from_json(const nlohmann::json& j) {
-  experiment::TrialResult t;
-  for (const nlohmann::json& e : j.at("episodes")) {
-    if (e.size() != 13) throw std::runtime_error("journal record: an episode has " + std::to_string(e.size()) + " fields");
-    experiment::EpisodeRecord r;
-    r.trial = e[0].get<int>();
-    r.phase = phase_of(e[1].get<int>());
-    r.episode = e[2].get<int>();
-    r.start_index = e[3].get<int>();
-    r.start.x_m = real(e[4]);
-    r.start.y_m = real(e[5]);
-    r.start.heading_rad = real(e[6]);
-    r.moves = e[7].get<int>();
-    r.found = e[8].get<bool>();
-    r.total_reward = real(e[9]);
-    r.obstacles = e[10].get<int>();
-    r.empty_choices = e[11].get<int>();
-    r.goal_segment = e[12].get<int>();
-    t.episodes.push_back(r);
+std::string trial_record(int cell, int trial, const experiment::TrialResult& t) {
+  std::string out;
+  trial_record(cell, trial, t, out);
+  return out;
+}
+
+TrialRecord read_trial_record(std::string_view payload) {
+  RecordReader r(payload);
+  TrialRecord out;
+  const std::uint64_t cell = r.natural();
+  const std::uint64_t trial = r.natural();
+  if (cell > static_cast<std::uint64_t>(std::numeric_limits<int>::max()) ||
+      trial > static_cast<std::uint64_t>(std::numeric_limits<int>::max())) {
+    throw std::runtime_error("journal record: cell " + std::to_string(cell) + ", trial " + std::to_string(trial) +
+                             " out of range");
   }
-  for (const nlohmann::json& r : j.at("redos")) {
-    t.redos.push_back({r.at(0).get<int>(), phase_of(r.at(1).get<int>()), r.at(2).get<int>(), r.at(3).get<std::string>()});
+  out.cell = static_cast<int>(cell);
+  out.trial = static_cast<int>(trial);
+  experiment::TrialResult& t = out.result;
+  t.episodes.resize(r.count("episodes"));
+  for (experiment::EpisodeRecord& e : t.episodes) {
+    e.trial = r.whole("trial");
+    e.phase = r.phase();
+    e.episode = r.whole("episode");
+    e.start_index = r.whole("start index");
+    e.start.x_m = r.real();
+    e.start.y_m = r.real();
+    e.start.heading_rad = r.real();
+    e.moves = r.whole("moves");
+    e.found = r.flag();
+    e.total_reward = r.real();
+    e.obstacles = r.whole("obstacles");
+    e.empty_choices = r.whole("empty choices");
+    e.goal_segment = r.whole("goal segment");
   }
-  for (const nlohmann::json& p : j.at("paths")) {
-    experiment::RecordedPath rp;
-    rp.trial = p.at(0).get<int>();
-    rp.phase = phase_of(p.at(1).get<int>());
-    rp.episode = p.at(2).get<int>();
-    rp.goal_x_m = real(p.at(3));
-    rp.goal_y_m = real(p.at(4));
-    rp.moves = p.at(5).get<int>();
-    rp.found = p.at(6).get<bool>();
-    for (const nlohmann::json& q : p.at(7)) rp.poses.push_back({real(q.at(0)), real(q.at(1)), real(q.at(2))});
-    t.paths.push_back(std::move(rp));
+  t.redos.resize(r.count("redos"));
+  for (experiment::EpisodeRedo& x : t.redos) {
+    x.trial = r.whole("trial");
+    x.phase = r.phase();
+    x.episode = r.whole("episode");
+    x.reason = r.text();
   }
-  return t;
+  t.paths.resize(r.count("paths"));
+  for (experiment::RecordedPath& p : t.paths) {
+    p.trial = r.whole("trial");
+    p.phase = r.phase();
+    p.episode = r.whole("episode");
+    p.goal_x_m = r.real();
+    p.goal_y_m = r.real();
+    p.moves = r.whole("moves");
+    p.found = r.flag();
+    p.poses.resize(r.count("poses"));
+    for (experiment::Pose& q : p.poses) {
+      q.x_m = r.real();
+      q.y_m = r.real();
+      q.heading_rad = r.real();
+    }
+  }
+  r.end();
+  return out;
 }
 
 std::vector<std::string> JournalLog::read_valid(const std::filesystem::path& path, bool repair,
@@ -259,22 +371,13 @@ std::vector<std::string> JournalLog::read_valid(const std::filesystem::path& pat
   if (!std::filesystem::exists(path, ec)) return payloads;
   const std::string text = read_file(path);
   std::size_t valid = 0;
-  while (valid < text.size()) {
-    const std::size_t end = text.find('\n', valid);
-    if (end == std::string::npos || end - valid < 10 || text[valid + 8] != ' ') break;
-    const std::string_view line(text.data() + valid, end - valid);
-    std::uint32_t want = 0;
-    bool hex = true;
-    for (std::size_t k = 0; k < 8; ++k) {
-      const char c = line[k];
-      const int d = c >= '0' && c <= '9' ? c - '0' : c >= 'a' && c <= 'f' ? c - 'a' + 10 : -1;
-      if (d < 0) hex = false;
-      want = (want << 4U) | static_cast<std::uint32_t>(d < 0 ? 0 : d);
-    }
-    const std::string_view payload = line.substr(9);
-    if (!hex || crc32(payload) != want) break;
+  while (text.size() - valid >= kHeaderBytes) {
+    const std::uint32_t length = le32(text.data() + valid);
+    if (length > text.size() - valid - kHeaderBytes) break;
+    const std::string_view payload(text.data() + valid + kHeaderBytes, length);
+    if (std::memcmp(text.data() + valid, record_header(payload).data(), kHeaderBytes) != 0) break;
     payloads.emplace_back(payload);
-    valid = end + 1;
+    valid += kHeaderBytes + length;
   }
   if (dropped_bytes != nullptr) *dropped_bytes = text.size() - valid;
   if (repair && valid < text.size()) {
@@ -288,7 +391,6 @@ JournalLog::JournalLog(const std::filesystem::path& path, std::chrono::milliseco
     : path_(path), interval_(sync_interval) {
   fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
   if (fd_ < 0) fail(path, "cannot open the journal");
-  sync_folder(path.parent_path());
   if (interval_.count() > 0) syncer_ = std::thread([this] { sync_loop(); });
 }
 
@@ -307,15 +409,17 @@ JournalLog::~JournalLog() {
 }
 
 void JournalLog::append(std::string_view payload) {
-  char head[10];
-  std::snprintf(head, sizeof head, "%08x ", crc32(payload));
+  if (payload.size() > std::numeric_limits<std::uint32_t>::max()) {
+    throw std::runtime_error(path_.string() + ": a record of " + std::to_string(payload.size()) + " bytes is too long");
+  }
+  const std::array<char, kHeaderBytes> head = record_header(payload);
   std::unique_lock lock(mutex_);
   if (!error_.empty()) throw std::runtime_error(error_);
-  // Under the lock: one writer at a time, so lines never interleave (a short write is continued at once).
+  // Under the lock: one writer at a time, so records never interleave (a short write is continued at once).
   try {
-    write_line(fd_, std::string_view(head, 9), payload, path_);
+    write_record(fd_, std::string_view(head.data(), head.size()), payload, path_);
   } catch (const std::exception& e) {
-    error_ = e.what();  // a torn line would end the valid prefix: no record may follow it
+    error_ = e.what();  // a torn record would end the valid prefix: no record may follow it
     throw;
   }
   ++written_;
@@ -342,11 +446,15 @@ void JournalLog::sync_upto(std::unique_lock<std::mutex>& lock) {
     }
     syncing_ = true;
     const std::uint64_t upto = written_;
+    const bool first = !entry_synced_;
     lock.unlock();
     const bool ok = ::fdatasync(fd_) == 0;
     const std::string problem = ok ? "" : path_.string() + ": fdatasync failed: " + std::strerror(errno);
+    // The file's name in its folder, with its first durable records (not when it was opened: no one waits then).
+    if (ok && first) sync_folder(path_.parent_path());
     lock.lock();
     syncing_ = false;
+    if (ok) entry_synced_ = true;
     if (ok) synced_ = std::max(synced_, upto);
     else error_ = problem;
     synced_cv_.notify_all();

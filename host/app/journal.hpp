@@ -7,7 +7,6 @@
 #include <cstdint>
 #include <filesystem>
 #include <mutex>
-#include <nlohmann/json.hpp>
 #include <string>
 #include <string_view>
 #include <thread>
@@ -32,22 +31,33 @@ void write_file_atomically(const std::filesystem::path& path, const std::string&
 void sync_filesystem(const std::filesystem::path& path);
 [[nodiscard]] std::string read_file(const std::filesystem::path& path);
 
-// One trial's results as JSON; every double reads back to the same bits (NaN goals and the last digit too).
-[[nodiscard]] nlohmann::json trial_to_json(const experiment::TrialResult& trial);
-// The same as JSON text, written directly (the journal's record); `prefix` is put first inside the object
-// (e.g. "\"cell\":3,\"trial\":7,").
-[[nodiscard]] std::string trial_record(const experiment::TrialResult& trial, const std::string& prefix = "");
-// Throws std::runtime_error (or nlohmann::json::exception) when the JSON is not such a record.
-[[nodiscard]] experiment::TrialResult trial_from_json(const nlohmann::json& j);
+// One finished trial as the journal holds it: which unit of the run it is, and its results.
+struct TrialRecord {
+  int cell = 0;
+  int trial = 0;
+  experiment::TrialResult result;
+};
+// The journal's record of a trial: a compact binary form (varints; a double as a small integer when it is a whole
+// number, else its 8 bytes), cheap to make on the trial's thread and about 20 bytes an episode. It is read back
+// only on --resume, by wmaze merge and from another MPI rank; every double reads back to the same bits.
+[[nodiscard]] std::string trial_record(int cell, int trial, const experiment::TrialResult& result);
+// The same into `out` (replacing what it held): a thread that keeps its buffer allocates once, not per trial
+// (fresh pages for every record cost more than making it).
+void trial_record(int cell, int trial, const experiment::TrialResult& result, std::string& out);
+// Throws std::runtime_error naming what is wrong when `payload` is not such a record (cut short, a field out of
+// range, bytes left over).
+[[nodiscard]] TrialRecord read_trial_record(std::string_view payload);
 
-// An append-only log, one record a line: "<crc32 of the payload, 8 hex digits> <payload>\n". Each append is one
-// write(2) of the whole line, done before append returns: from then on the record is in the kernel's page cache and
-// survives a kill of the process (kill -9 included). The disk is a separate matter (an OS crash or a power cut): a
-// syncer thread fdatasyncs the file at most every `sync_interval` while records are unsynced (group commit), and
-// sync() and the destructor do it at once; so such a crash loses at most the last interval's records. A line cut
-// short or with a wrong checksum ends the valid prefix.
+// An append-only log of binary records, each a header (the payload's length and the CRC-32 of the length and the
+// payload, 4 bytes each, little-endian) and the payload. Each append is one write(2) of the whole record, done
+// before append returns: from then on the record is in the kernel's page cache and survives a kill of the process
+// (kill -9 included). The disk is a separate matter (an OS crash or a power cut): a syncer thread fdatasyncs the
+// file at most every `sync_interval` while records are unsynced (group commit), and sync() and the destructor do
+// it at once; so such a crash loses at most the last interval's records. A record cut short or with a wrong
+// checksum ends the valid prefix.
 class JournalLog {
  public:
+  static constexpr std::size_t kHeaderBytes = 8;
   // The payloads of the valid prefix of `path` (none when it does not exist). With `repair`, a torn or corrupt
   // tail is cut off so that appends continue the prefix; *dropped_bytes says how much was cut.
   static std::vector<std::string> read_valid(const std::filesystem::path& path, bool repair,
@@ -60,7 +70,7 @@ class JournalLog {
   JournalLog& operator=(const JournalLog&) = delete;
   ~JournalLog();  // fdatasyncs what is unsynced
 
-  // Writes one record (payload without newlines); throws std::runtime_error when the write or an earlier
+  // Writes one record; throws std::runtime_error when the write or an earlier
   // fdatasync failed.
   void append(std::string_view payload);
   // Returns once every record appended so far is fdatasync'd.
@@ -77,6 +87,7 @@ class JournalLog {
   std::uint64_t written_ = 0;  // records written
   std::uint64_t synced_ = 0;   // records known on the disk
   bool syncing_ = false;       // an fdatasync is running (without the lock)
+  bool entry_synced_ = false;  // the folder holding the file was fsync'd since the file was opened
   std::condition_variable synced_cv_;
   std::string error_;
   bool closing_ = false;

@@ -34,11 +34,11 @@ fs::path status(const fs::path& folder) { return dir(folder) / "status.json"; }
 fs::path stage(const fs::path& folder, const std::string& stage) { return dir(folder) / (stage + ".json"); }
 fs::path log(const fs::path& folder, const std::string& stage) { return dir(folder) / (stage + ".log"); }
 std::string program_version() { return cli::version_line("wmaze"); }
+// 2: the trial records are binary (1: a line of JSON each).
+std::string format() { return "wmaze-journal 2"; }
 }  // namespace journal_files
 
 namespace {
-
-constexpr const char* kFormat = "wmaze-journal 1";
 
 // Signals: the first asks the running trials to finish, the second stops them at their next episode, a third
 // ends the process at once (the journal is a valid prefix whatever happens).
@@ -165,10 +165,6 @@ void number_as(experiment::TrialResult& r, int trial) {
   for (auto& e : r.episodes) e.trial = trial;
   for (auto& p : r.paths) p.trial = trial;
   for (auto& x : r.redos) x.trial = trial;
-}
-
-std::string record_of(int cell, int trial, const experiment::TrialResult& r) {
-  return trial_record(r, "\"cell\":" + std::to_string(cell) + ",\"trial\":" + std::to_string(trial) + ",");
 }
 
 // Where two identities first differ, in words ("cell 3, lambda: 0.83 in the folder, 0.95 here").
@@ -355,7 +351,7 @@ std::string run_unit_from_spec(const nlohmann::json& spec, int cell, int trial, 
   const experiment::ExperimentConfig config = make_config(u.options, p);
   experiment::TrialResult r = run_one(u.options, p, config, p.state_function(), u.trial, {});
   number_as(r, trial);
-  return record_of(cell, trial, r);
+  return trial_record(cell, trial, r);
 }
 
 TrialEngine::TrialEngine(fs::path folder, JournalOptions options, std::string command)
@@ -374,7 +370,10 @@ TrialEngine::TrialEngine(fs::path folder, JournalOptions options, std::string co
       throw UsageError("--resume " + folder_.string() + ": " + command_file.string() + " is not a journal (" + e.what() + ")");
     }
     const auto field = [&](const char* name) { return c.value(name, nlohmann::json()).dump(); };
-    if (c.value("format", "") != kFormat) throw UsageError("--resume " + folder_.string() + ": not a " + kFormat + " journal");
+    if (c.value("format", "") != journal_files::format()) {
+      throw UsageError("--resume " + folder_.string() + ": its journal is of format " + field("format") +
+                       ", this build reads \"" + journal_files::format() + "\" only (resume it with the build that wrote it)");
+    }
     if (c.value("command", "") != command_) {
       throw UsageError("--resume " + folder_.string() + ": the folder is a run of wmaze " + field("command") +
                        ", not of wmaze " + command_);
@@ -398,7 +397,7 @@ TrialEngine::TrialEngine(fs::path folder, JournalOptions options, std::string co
     }
   } else {
     fs::create_directories(journal_files::dir(folder_));
-    const nlohmann::json c = {{"format", kFormat},
+    const nlohmann::json c = {{"format", journal_files::format()},
                               {"command", command_},
                               {"version", journal_files::program_version()},
                               {"shard", {{"index", shard_.index}, {"count", shard_.count}}},
@@ -433,6 +432,7 @@ void TrialEngine::finish() {
   // before the status says complete.
   std::error_code ec;
   if (options_.enabled || fs::exists(folder_, ec)) sync_filesystem(folder_);
+  logs_.clear();  // the stages' logs were in that sync too: this stops their syncers
   write_status("complete", sharded() ? "this shard's trials only: join the shards with wmaze merge" : "");
 }
 
@@ -588,14 +588,12 @@ std::optional<TrialEngine::Trials> TrialEngine::run_units(const std::string& sta
     }
     std::size_t dropped = 0;
     for (const std::string& payload : JournalLog::read_valid(log_file, true, &dropped)) {
-      const nlohmann::json j = nlohmann::json::parse(payload);
-      const int c = j.at("cell").get<int>();
-      const int t = j.at("trial").get<int>();
-      if (c < 0 || c >= static_cast<int>(cell_count) || t < 0 || t >= work.trials[static_cast<std::size_t>(c)]) {
-        throw UsageError(log_file.string() + ": a record of cell " + std::to_string(c) + ", trial " +
-                         std::to_string(t) + " that this run does not have");
+      TrialRecord r = read_trial_record(payload);
+      if (r.cell >= static_cast<int>(cell_count) || r.trial >= work.trials[static_cast<std::size_t>(r.cell)]) {
+        throw UsageError(log_file.string() + ": a record of cell " + std::to_string(r.cell) + ", trial " +
+                         std::to_string(r.trial) + " that this run does not have");
       }
-      have.emplace(std::pair{c, t}, trial_from_json(j));
+      have.emplace(std::pair{r.cell, r.trial}, std::move(r.result));
     }
     if (dropped > 0) {
       std::fprintf(stderr, "wmaze: %s: cut %zu bytes of a record the stopped run did not finish\n",
@@ -652,9 +650,9 @@ std::optional<TrialEngine::Trials> TrialEngine::run_units(const std::string& sta
     const auto keep = [&](const Unit& u, experiment::TrialResult r, const std::string* record) {
       // The record is made outside the lock; only the map, the journal and the bar are shared. The record is in
       // the journal (the page cache) before the bar counts it.
-      std::string made;
+      thread_local std::string made;  // this thread's buffer, kept from trial to trial
       if (log && record == nullptr) {
-        made = record_of(u.cell, u.trial, r);
+        trial_record(u.cell, u.trial, r, made);
         record = &made;
       }
       {
@@ -683,12 +681,13 @@ std::optional<TrialEngine::Trials> TrialEngine::run_units(const std::string& sta
     };
     const auto done = [&](std::size_t i, const std::string& record) {
       const Unit& u = todo[i];
-      const nlohmann::json j = nlohmann::json::parse(record);
-      if (j.at("cell").get<int>() != u.cell || j.at("trial").get<int>() != u.trial) {
-        throw std::runtime_error("journal: a record of cell " + j.at("cell").dump() + " trial " + j.at("trial").dump() +
-                                 " came back for cell " + std::to_string(u.cell) + " trial " + std::to_string(u.trial));
+      TrialRecord r = read_trial_record(record);
+      if (r.cell != u.cell || r.trial != u.trial) {
+        throw std::runtime_error("journal: a record of cell " + std::to_string(r.cell) + " trial " +
+                                 std::to_string(r.trial) + " came back for cell " + std::to_string(u.cell) + " trial " +
+                                 std::to_string(u.trial));
       }
-      keep(u, trial_from_json(j), &record);
+      keep(u, std::move(r.result), &record);
     };
     const int hw = static_cast<int>(std::max(1U, std::thread::hardware_concurrency()));
     const int wanted = work.threads > 0 ? work.threads : hw;
@@ -700,13 +699,16 @@ std::optional<TrialEngine::Trials> TrialEngine::run_units(const std::string& sta
       LocalExecutor().execute(work.specs, todo, threads, local, done, stopping);
     }
     bar.finish();
-    if (log) log->sync();
     stages_[stage]["trials_done"] = finished;
   }
   if (g_signals.load() > 0) {
+    if (log) log->sync();  // every record on the disk before the status says partial
     write_status("partial", "stopped by a signal; continue with --resume");
     throw RunStopped(g_last_signal.load());
   }
+  // The last records reach the disk with the syncer's next round, or in finish() at the latest, while the results
+  // are made: not waited for here.
+  if (log) logs_.push_back(std::move(log));
   write_status("running");
   if (have.size() < all.size()) return std::nullopt;
   return have;

@@ -104,6 +104,7 @@ struct ExperimentCell {
 };
 
 struct StageWork;
+class JournalLog;
 
 class TrialEngine {
  public:
@@ -149,6 +150,7 @@ class TrialEngine {
   PreparedCache cache_;
   nlohmann::json stages_ = nlohmann::json::object();
   std::string started_utc_;
+  std::vector<std::unique_ptr<JournalLog>> logs_;  // of the finished stages, open (and syncing) until finish()
 };
 
 // The journal's layout, for wmaze merge.
@@ -159,6 +161,7 @@ namespace journal_files {
 [[nodiscard]] std::filesystem::path stage(const std::filesystem::path& folder, const std::string& stage);  // STAGE.json
 [[nodiscard]] std::filesystem::path log(const std::filesystem::path& folder, const std::string& stage);    // STAGE.log
 [[nodiscard]] std::string program_version();
+[[nodiscard]] std::string format();  // command.json's "format": the layout of the journal, its records' form
 }  // namespace journal_files
 
 }  // namespace wmaze::app

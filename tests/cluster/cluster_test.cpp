@@ -18,6 +18,8 @@
 #include <thread>
 #include <vector>
 
+#include "journal.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -64,12 +66,8 @@ std::string text_of(const fs::path& p) {
   return s.str();
 }
 
-std::size_t lines_of(const fs::path& p) {
-  std::error_code ec;
-  if (!fs::exists(p, ec)) return 0;
-  const std::string t = text_of(p);
-  return static_cast<std::size_t>(std::count(t.begin(), t.end(), '\n'));
-}
+// The whole records in a journal log (none when it does not exist yet).
+std::size_t records_of(const fs::path& p) { return wmaze::app::JournalLog::read_valid(p, false).size(); }
 
 bool same_bytes(const fs::path& a, const fs::path& b) {
   return std::system(("cmp " + a.string() + " " + b.string()).c_str()) == 0;
@@ -131,7 +129,7 @@ TEST_F(Cluster, killed_with_sigkill_again_and_again_and_resumed_gives_the_same_b
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
     bool exited = false;
     int code = 0;
-    while (lines_of(log) <= records_before && std::chrono::steady_clock::now() < deadline) {
+    while (records_of(log) <= records_before && std::chrono::steady_clock::now() < deadline) {
       int status = 0;
       if (::waitpid(pid, &status, WNOHANG) == pid) {
         exited = true;
@@ -147,7 +145,7 @@ TEST_F(Cluster, killed_with_sigkill_again_and_again_and_resumed_gives_the_same_b
     std::this_thread::sleep_for(std::chrono::milliseconds(extra_ms(rng)));
     ::kill(pid, SIGKILL);
     if (wait_for(pid) == 128 + SIGKILL) ++kills;
-    records_before = lines_of(log);
+    records_before = records_of(log);
   }
   // Finish whatever is left.
   ASSERT_EQ(run(with(sweep_args(dir_ / "cache"), {"--resume", run_dir.string(), "--quiet"}), dir_ / "killed.log"), 0)
@@ -178,8 +176,8 @@ TEST_F(Cluster, every_trial_the_progress_reports_is_in_the_journal_at_a_kill_9) 
   ::kill(pid, SIGKILL);
   ASSERT_EQ(wait_for(pid), 128 + SIGKILL) << "the run ended before the kill: " << text_of(out);
   ASSERT_GT(reported, 0) << text_of(out);
-  std::printf("  the progress said %ld trials; after kill -9 the journal held %zu\n", reported, lines_of(log));
-  EXPECT_GE(static_cast<long>(lines_of(log)), reported) << text_of(out);
+  std::printf("  the progress said %ld trials; after kill -9 the journal held %zu\n", reported, records_of(log));
+  EXPECT_GE(static_cast<long>(records_of(log)), reported) << text_of(out);
   ASSERT_EQ(run(with(sweep_args(dir_ / "cache"), {"--resume", run_dir.string(), "--quiet"}), out), 0) << text_of(out);
   expect_same_results(run_dir, dir_ / "single", kCells);
 }
@@ -193,8 +191,8 @@ TEST_F(Cluster, sigint_and_sigterm_stop_cleanly_with_a_partial_folder_that_resum
     const pid_t pid =
         spawn(with(sweep_args(dir_ / "cache"), {attempt++ == 0 ? "--out" : "--resume", run_dir.string()}),
               dir_ / "stopped.log");
-    const std::size_t before = lines_of(log);
-    while (lines_of(log) <= before) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    const std::size_t before = records_of(log);
+    while (records_of(log) <= before) std::this_thread::sleep_for(std::chrono::milliseconds(2));
     ::kill(pid, sig);
     ASSERT_EQ(wait_for(pid), 128 + sig) << text_of(dir_ / "stopped.log");
     const std::string status = text_of(run_dir / "journal" / "status.json");
@@ -270,7 +268,7 @@ std::size_t expect_same_files(const fs::path& got, const fs::path& want) {
 }
 
 // A moving-platform id runs through the journal too (a stage per learner and per baseline): its shards merge into
-// the single run, and a folder cut as a kill -9 leaves it (half of every stage's records, a torn line) resumes to
+// the single run, and a folder cut as a kill -9 leaves it (half of every stage's records, a torn one) resumes to
 // the same bytes, the printed tables included.
 TEST_F(Cluster, a_moving_platform_reproduce_id_shards_merges_and_resumes_to_the_same_bytes) {
   const fs::path log = dir_ / "moving.log";
@@ -288,7 +286,7 @@ TEST_F(Cluster, a_moving_platform_reproduce_id_shards_merges_and_resumes_to_the_
       << text_of(dir_ / "merged.txt");
   EXPECT_GE(expect_same_files(dir_ / "merged", dir_ / "ref"), 10U);
 
-  // The reference's journal, every stage cut to half its records and a torn line, and no results: as kill -9 leaves it.
+  // The reference's journal, every stage cut to half its records and 40 bytes of the next, and no results: as kill -9 leaves it.
   const fs::path cut = dir_ / "cut";
   fs::create_directories(cut);
   fs::copy(dir_ / "ref" / "journal", cut / "journal");
@@ -297,8 +295,11 @@ TEST_F(Cluster, a_moving_platform_reproduce_id_shards_merges_and_resumes_to_the_
     if (e.path().extension() != ".log") continue;
     ++stages;
     const std::string text = text_of(e.path());
+    const std::vector<std::string> records = wmaze::app::JournalLog::read_valid(e.path(), false);
+    ASSERT_GE(records.size(), 3U) << e.path();
+    ASSERT_GT(records[2].size(), 40U) << e.path();  // so the third record is torn
     std::size_t at = 0;
-    for (int k = 0; k < 2; ++k) at = text.find('\n', at) + 1;
+    for (int k = 0; k < 2; ++k) at += wmaze::app::JournalLog::kHeaderBytes + records[static_cast<std::size_t>(k)].size();
     std::ofstream(e.path(), std::ios::binary | std::ios::trunc) << text.substr(0, at) << text.substr(at, 40);
   }
   EXPECT_EQ(stages, 3);  // the learner and the baselines of its two goals

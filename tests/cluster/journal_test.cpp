@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <string_view>
 
 #include "journal.hpp"
 #include "run_options.hpp"
@@ -115,13 +116,15 @@ TEST(Journal, a_zero_sync_interval_syncs_every_record_and_sync_is_idempotent) {
   EXPECT_EQ(app::JournalLog::read_valid(log, false).size(), 2U);
   fs::remove_all(dir);
 }
+std::uint64_t bits(double v) { return std::bit_cast<std::uint64_t>(v); }
+
 TEST(Journal, a_trial_round_trips_exactly_including_nan_goals_and_the_last_bit) {
   experiment::TrialResult t;
   experiment::EpisodeRecord e;
   e.trial = 3;
   e.phase = experiment::Phase::evaluation;
   e.episode = 7;
-  e.start_index = 2;
+  e.start_index = -1;
   e.start = {0.1 + 0.2, -1.0 / 3.0, std::nextafter(1.0, 2.0)};
   e.moves = 17;
   e.found = true;
@@ -130,31 +133,81 @@ TEST(Journal, a_trial_round_trips_exactly_including_nan_goals_and_the_last_bit) 
   e.empty_choices = 1;
   e.goal_segment = 2;
   t.episodes.push_back(e);
+  // Whole numbers (kept as small integers) and the doubles around them (kept as their bits).
+  e.phase = experiment::Phase::untrained;
+  e.start = {3.0, -4.0, 9007199254740992.0};  // 2^53
+  e.total_reward = -65.0;
+  e.moves = std::numeric_limits<int>::max();
+  e.goal_segment = std::numeric_limits<int>::min();
+  t.episodes.push_back(e);
+  e.start = {9007199254740994.0, -std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::max()};
+  e.total_reward = std::bit_cast<double>(std::uint64_t{0xfff8000000000123U});  // a NaN with a payload and a sign
+  t.episodes.push_back(e);
   t.redos.push_back({3, experiment::Phase::training, 5, "fewer moves than the floor"});
   experiment::RecordedPath p;
   p.trial = 3;
   p.goal_x_m = std::numeric_limits<double>::quiet_NaN();
   p.goal_y_m = 1e-310;  // subnormal
-  p.poses = {{1.0, 2.0, 3.0}, {4.0, 5.0, 6.0}};
+  p.poses = {{1.0, 2.0, 3.0}, {4.5, -5.0, 6.25}};
   t.paths.push_back(p);
-  const experiment::TrialResult back = app::trial_from_json(nlohmann::json::parse(app::trial_to_json(t).dump()));
-  ASSERT_EQ(back.episodes.size(), 1U);
-  const auto& b = back.episodes[0];
-  EXPECT_EQ(b.trial, 3);
-  EXPECT_EQ(b.phase, experiment::Phase::evaluation);
-  EXPECT_EQ(std::bit_cast<std::uint64_t>(b.start.x_m), std::bit_cast<std::uint64_t>(e.start.x_m));
-  EXPECT_EQ(std::bit_cast<std::uint64_t>(b.start.heading_rad), std::bit_cast<std::uint64_t>(e.start.heading_rad));
-  EXPECT_TRUE(std::signbit(b.total_reward));
-  EXPECT_EQ(b.goal_segment, 2);
-  ASSERT_EQ(back.redos.size(), 1U);
-  EXPECT_EQ(back.redos[0].reason, "fewer moves than the floor");
-  ASSERT_EQ(back.paths.size(), 1U);
-  EXPECT_TRUE(std::isnan(back.paths[0].goal_x_m));
-  EXPECT_EQ(back.paths[0].goal_y_m, 1e-310);
-  EXPECT_EQ(back.paths[0].poses.size(), 2U);
-  // A record that is not one is refused, not half read.
-  EXPECT_ANY_THROW(static_cast<void>(app::trial_from_json(nlohmann::json::parse(R"({"episodes":[[1,2]],"redos":[],"paths":[]})"))));
-  EXPECT_ANY_THROW(static_cast<void>(app::trial_from_json(nlohmann::json::parse(R"({"episodes":[]})"))));
+  const std::string record = app::trial_record(12, 34, t);
+  const app::TrialRecord back = app::read_trial_record(record);
+  EXPECT_EQ(back.cell, 12);
+  EXPECT_EQ(back.trial, 34);
+  ASSERT_EQ(back.result.episodes.size(), 3U);
+  for (std::size_t k = 0; k < 3; ++k) {
+    const auto& a = t.episodes[k];
+    const auto& b = back.result.episodes[k];
+    EXPECT_EQ(b.trial, a.trial);
+    EXPECT_EQ(b.phase, a.phase);
+    EXPECT_EQ(b.episode, a.episode);
+    EXPECT_EQ(b.start_index, a.start_index);
+    EXPECT_EQ(bits(b.start.x_m), bits(a.start.x_m)) << k;
+    EXPECT_EQ(bits(b.start.y_m), bits(a.start.y_m)) << k;
+    EXPECT_EQ(bits(b.start.heading_rad), bits(a.start.heading_rad)) << k;
+    EXPECT_EQ(b.moves, a.moves);
+    EXPECT_EQ(b.found, a.found);
+    EXPECT_EQ(bits(b.total_reward), bits(a.total_reward)) << k;
+    EXPECT_EQ(b.obstacles, a.obstacles);
+    EXPECT_EQ(b.empty_choices, a.empty_choices);
+    EXPECT_EQ(b.goal_segment, a.goal_segment);
+  }
+  ASSERT_EQ(back.result.redos.size(), 1U);
+  EXPECT_EQ(back.result.redos[0].reason, "fewer moves than the floor");
+  EXPECT_EQ(back.result.redos[0].phase, experiment::Phase::training);
+  ASSERT_EQ(back.result.paths.size(), 1U);
+  EXPECT_EQ(bits(back.result.paths[0].goal_x_m), bits(p.goal_x_m));
+  EXPECT_EQ(back.result.paths[0].goal_y_m, 1e-310);
+  ASSERT_EQ(back.result.paths[0].poses.size(), 2U);
+  EXPECT_EQ(back.result.paths[0].poses[1].x_m, 4.5);
+  EXPECT_EQ(back.result.paths[0].poses[1].y_m, -5.0);
+  // A record that is not one is refused, not half read: cut short, with bytes after its end, a phase out of range.
+  EXPECT_THROW(static_cast<void>(app::read_trial_record(std::string_view(record).substr(0, record.size() - 1))),
+               std::runtime_error);
+  EXPECT_THROW(static_cast<void>(app::read_trial_record(record + '\0')), std::runtime_error);
+  EXPECT_THROW(static_cast<void>(app::read_trial_record(std::string("\x01\x02\x01\x00\x07", 5))), std::runtime_error);
+  EXPECT_THROW(static_cast<void>(app::read_trial_record(std::string("\x01\x02\x7f", 3))), std::runtime_error);
+}
+
+// A sweep's trial: most of its numbers are small whole numbers, so the record is far smaller than its CSV rows.
+TEST(Journal, a_record_takes_a_few_bytes_an_episode) {
+  experiment::TrialResult t;
+  for (int k = 0; k < 300; ++k) {
+    experiment::EpisodeRecord e;
+    e.trial = 99;
+    e.phase = k < 100 ? experiment::Phase::untrained : experiment::Phase::training;
+    e.episode = k % 100;
+    e.start_index = k % 4;
+    e.start = {3.0, -4.0, 2.0344439357957027};
+    e.moves = 50;
+    e.total_reward = -65.0;
+    e.obstacles = 2;
+    e.empty_choices = 10;
+    t.episodes.push_back(e);
+  }
+  const std::string record = app::trial_record(5, 99, t);
+  EXPECT_LE(record.size(), 300U * 24U);
+  EXPECT_EQ(app::read_trial_record(record).result.episodes.size(), 300U);
 }
 
 TEST(Journal, a_durable_write_replaces_the_whole_file_and_leaves_no_temporary) {

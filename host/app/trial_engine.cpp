@@ -432,7 +432,7 @@ void TrialEngine::finish() {
   // before the status says complete.
   std::error_code ec;
   if (options_.enabled || fs::exists(folder_, ec)) sync_filesystem(folder_);
-  logs_.clear();  // the stages' logs were in that sync too: this stops their syncers
+  last_log_.reset();  // the last stage's log was in that sync too: this stops its syncer
   write_status("complete", sharded() ? "this shard's trials only: join the shards with wmaze merge" : "");
 }
 
@@ -707,8 +707,8 @@ std::optional<TrialEngine::Trials> TrialEngine::run_units(const std::string& sta
     throw RunStopped(g_last_signal.load());
   }
   // The last records reach the disk with the syncer's next round, or in finish() at the latest, while the results
-  // are made: not waited for here.
-  if (log) logs_.push_back(std::move(log));
+  // are made: not waited for here. (The previous stage's log, long synced by then, is closed.)
+  if (log) last_log_ = std::move(log);
   write_status("running");
   if (have.size() < all.size()) return std::nullopt;
   return have;

@@ -150,7 +150,7 @@ class TrialEngine {
   PreparedCache cache_;
   nlohmann::json stages_ = nlohmann::json::object();
   std::string started_utc_;
-  std::vector<std::unique_ptr<JournalLog>> logs_;  // of the finished stages, open (and syncing) until finish()
+  std::unique_ptr<JournalLog> last_log_;  // of the last finished stage, open (and syncing) until finish()
 };
 
 // The journal's layout, for wmaze merge.

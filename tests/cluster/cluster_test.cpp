@@ -204,7 +204,8 @@ TEST_F(Cluster, sigint_and_sigterm_stop_cleanly_with_a_partial_folder_that_resum
   expect_same_results(run_dir, dir_ / "single", kCells);
 }
 
-// A resume with other parameters is refused (exit 2) naming the parameter; so is --out on a journaled folder.
+// A resume with other parameters is refused (exit 2) naming the parameter; so is --out on a journaled folder, and
+// a folder of an older journal format.
 TEST_F(Cluster, resume_with_other_parameters_is_refused_naming_the_difference) {
   const fs::path log = dir_ / "refused.log";
   EXPECT_EQ(run(with(sweep_args(dir_ / "cache", "2009"), {"--resume", (dir_ / "single").string()}), log), 2);
@@ -214,6 +215,19 @@ TEST_F(Cluster, resume_with_other_parameters_is_refused_naming_the_difference) {
   EXPECT_EQ(run(with(sweep_args(dir_ / "cache"), {"--out", (dir_ / "single").string()}), log), 2);
   EXPECT_EQ(run(with(sweep_args(dir_ / "cache"), {"--resume", (dir_ / "nowhere").string()}), log), 2);
   EXPECT_NE(text_of(log).find("no journal there"), std::string::npos) << text_of(log);
+  // A folder of the journal's format 1 (JSON lines, an earlier build): refused on resume and merge, naming it.
+  const fs::path old = dir_ / "format-1";
+  fs::create_directories(old);
+  fs::copy(dir_ / "single" / "journal", old / "journal");
+  std::string command = text_of(old / "journal" / "command.json");
+  const std::size_t at = command.find("wmaze-journal 2");
+  ASSERT_NE(at, std::string::npos) << command;
+  command.replace(at, 15, "wmaze-journal 1");
+  std::ofstream(old / "journal" / "command.json", std::ios::trunc) << command;
+  EXPECT_EQ(run(with(sweep_args(dir_ / "cache"), {"--resume", old.string()}), log), 2);
+  EXPECT_NE(text_of(log).find("of format \"wmaze-journal 1\""), std::string::npos) << text_of(log);
+  EXPECT_EQ(run({kProgram, "merge", old.string(), "--out", (dir_ / "merged-old").string()}, log), 2);
+  EXPECT_FALSE(fs::exists(dir_ / "merged-old"));
   // A complete folder resumed again: nothing to run, the same results.
   EXPECT_EQ(run(with(sweep_args(dir_ / "cache"), {"--resume", (dir_ / "single").string()}), log), 0) << text_of(log);
 }

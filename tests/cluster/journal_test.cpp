@@ -12,9 +12,9 @@
 #include <limits>
 #include <string_view>
 
-#include "journal.hpp"
-#include "run_options.hpp"
-#include "trial_engine.hpp"
+#include "run/journal.hpp"
+#include "run/run_options.hpp"
+#include "run/trial_engine.hpp"
 
 namespace {
 

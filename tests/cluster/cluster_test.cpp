@@ -18,7 +18,7 @@
 #include <thread>
 #include <vector>
 
-#include "journal.hpp"
+#include "run/journal.hpp"
 
 namespace {
 

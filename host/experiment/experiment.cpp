@@ -114,6 +114,62 @@ struct PhaseRun {
   const EpisodeCheck* check;  // may be empty
 };
 
+bool wants_path(const PhaseRun& run, std::size_t e) {
+  bool record = false;
+  for (const PathRequest& p : *run.paths) {
+    record = record || (p.trial == run.trial && p.phase == static_cast<int>(run.phase) && p.episode == static_cast<int>(e));
+  }
+  return record;
+}
+
+// Runs one episode, again (from the learner as it was before it) while the check or the robot finds it faulty, at
+// most run.redos times; each redo is noted in out.redos. Throws EpisodeFault when the redos are used up.
+EpisodeOutcome run_checked(const PhaseRun& run, const EpisodeStart& start, std::size_t e, Robot& robot,
+                           const StateFunction& state_of, std::unique_ptr<learn::Learner>& learner,
+                           Eigen::VectorXf& perception, EpisodeRecord& r, std::vector<Pose>* path, TrialResult& out) {
+  // The learner before the episode, to go back to when the episode turns out faulty.
+  const std::unique_ptr<learn::Learner> snapshot = run.redos > 0 ? learner->clone() : nullptr;
+  for (int attempt = 0;; ++attempt) {
+    if (path != nullptr) path->clear();
+    std::string fault;
+    EpisodeOutcome o;
+    try {
+      o = run_episode(robot, state_of, *learner, start.pose, run.max_moves, perception, path);
+      r.moves = o.moves;
+      r.found = o.found;
+      if (run.check != nullptr && *run.check) fault = (*run.check)(r);
+    } catch (const EpisodeFault& f) {
+      fault = f.what();
+    }
+    if (fault.empty()) return o;
+    const std::string where = std::string(to_string(run.phase)) + " episode " + std::to_string(e) + " of trial " +
+                              std::to_string(run.trial) + ": ";
+    if (attempt >= run.redos) {
+      throw EpisodeFault(where + fault +
+                         (run.redos > 0 ? " (after " + std::to_string(run.redos) + " redos)" : std::string()));
+    }
+    out.redos.push_back({run.trial, run.phase, static_cast<int>(e), fault});
+    learner = snapshot->clone();
+  }
+}
+
+RecordedPath recorded_path(const PhaseRun& run, const EpisodeRecord& r, const GoalState* goals, std::vector<Pose> poses) {
+  RecordedPath rp;
+  rp.trial = run.trial;
+  rp.phase = run.phase;
+  rp.episode = r.episode;
+  if (goals != nullptr) {
+    rp.goal_x_m = goals->x_m;
+    rp.goal_y_m = goals->y_m;
+  } else {
+    rp.goal_x_m = rp.goal_y_m = std::numeric_limits<double>::quiet_NaN();
+  }
+  rp.moves = r.moves;
+  rp.found = r.found;
+  rp.poses = std::move(poses);
+  return rp;
+}
+
 void run_phase(const PhaseRun& run, const std::vector<EpisodeStart>& starts, Robot& robot,
                const StateFunction& state_of, std::unique_ptr<learn::Learner>& learner, Eigen::VectorXf& perception,
                GoalState* goals, TrialResult& out, const std::function<void()>& on_episode) {
@@ -124,11 +180,7 @@ void run_phase(const PhaseRun& run, const std::vector<EpisodeStart>& starts, Rob
     if (goals != nullptr) {
       goals->advance(static_cast<int>(e), robot);
     }
-    bool record = false;
-    for (const PathRequest& p : *run.paths) {
-      record = record || (p.trial == run.trial && p.phase == static_cast<int>(phase) &&
-                          p.episode == static_cast<int>(e));
-    }
+    const bool record = wants_path(run, e);
     EpisodeRecord r;
     r.trial = run.trial;
     r.phase = phase;
@@ -136,38 +188,14 @@ void run_phase(const PhaseRun& run, const std::vector<EpisodeStart>& starts, Rob
     r.start_index = starts[e].index;
     r.start = starts[e].pose;
     r.goal_segment = goals != nullptr ? goals->segment : 0;
-    // The learner before the episode, to go back to when the episode turns out faulty.
-    const std::unique_ptr<learn::Learner> snapshot = run.redos > 0 ? learner->clone() : nullptr;
     EpisodeObserver* const observer = episode_observer();
     if (observer != nullptr) {
       const double nan = std::numeric_limits<double>::quiet_NaN();
       observer->begin_episode({run.trial, phase, r.episode, r.start_index, r.start,
                                goals != nullptr ? goals->x_m : nan, goals != nullptr ? goals->y_m : nan});
     }
-    EpisodeOutcome o;
-    for (int attempt = 0;; ++attempt) {
-      path.clear();
-      std::string fault;
-      try {
-        o = run_episode(robot, state_of, *learner, starts[e].pose, run.max_moves, perception, record ? &path : nullptr);
-        r.moves = o.moves;
-        r.found = o.found;
-        if (run.check != nullptr && *run.check) fault = (*run.check)(r);
-      } catch (const EpisodeFault& f) {
-        fault = f.what();
-      }
-      if (fault.empty()) {
-        break;
-      }
-      const std::string where = std::string(to_string(phase)) + " episode " + std::to_string(e) + " of trial " +
-                                std::to_string(run.trial) + ": ";
-      if (attempt >= run.redos) {
-        throw EpisodeFault(where + fault +
-                           (run.redos > 0 ? " (after " + std::to_string(run.redos) + " redos)" : std::string()));
-      }
-      out.redos.push_back({run.trial, phase, static_cast<int>(e), fault});
-      learner = snapshot->clone();
-    }
+    const EpisodeOutcome o =
+        run_checked(run, starts[e], e, robot, state_of, learner, perception, r, record ? &path : nullptr, out);
     r.moves = o.moves;
     r.found = o.found;
     r.total_reward = o.total_reward;
@@ -177,22 +205,7 @@ void run_phase(const PhaseRun& run, const std::vector<EpisodeStart>& starts, Rob
     if (observer != nullptr) {
       observer->end_episode(r);
     }
-    if (record) {
-      RecordedPath rp;
-      rp.trial = run.trial;
-      rp.phase = phase;
-      rp.episode = static_cast<int>(e);
-      if (goals != nullptr) {
-        rp.goal_x_m = goals->x_m;
-        rp.goal_y_m = goals->y_m;
-      } else {
-        rp.goal_x_m = rp.goal_y_m = std::numeric_limits<double>::quiet_NaN();
-      }
-      rp.moves = o.moves;
-      rp.found = o.found;
-      rp.poses = path;
-      out.paths.push_back(std::move(rp));
-    }
+    if (record) out.paths.push_back(recorded_path(run, r, goals, path));
     if (on_episode) {
       on_episode();
     }

@@ -255,6 +255,37 @@ __attribute__((target("avx512f"))) int seen_dimensions(const float* x, int dim, 
   return k;
 }
 
+// The winner of bounded_bmu_kernel once the bounds are known: the one node whose lower bound is at or below the
+// smallest upper bound, or among several such (near ties, rare) the smallest float distance summed as the exact
+// kernels do, the first in index order on equality.
+inline int bounded_winner(const float* __restrict codebook, int nodes, int dim, const float* __restrict x,
+                          const double* __restrict lo, double best_hi) noexcept {
+  int count = 0;
+  int winner = -1;
+  for (int m = 0; m < nodes; ++m) {
+    const bool candidate = lo[m] <= best_hi;
+    count += candidate ? 1 : 0;
+    winner = candidate ? m : winner;
+  }
+  if (count == 1) return winner;
+  // Near ties (rare): the float distances of the nodes left, summed as the exact kernels do.
+  winner = -1;
+  float winner_d = 0.0F;
+  for (int m = 0; m < nodes; ++m) {
+    if (!(lo[m] <= best_hi)) continue;
+    float acc = 0.0F;
+    for (int d = 0; d < dim; ++d) {
+      const float diff = codebook[static_cast<std::ptrdiff_t>(d) * nodes + m] - x[d];
+      acc += diff * diff;
+    }
+    if (winner < 0 || acc < winner_d) {
+      winner = m;
+      winner_d = acc;
+    }
+  }
+  return winner;
+}
+
 template <class VF, class HF, class VD>
 __attribute__((always_inline)) inline int bounded_bmu_kernel(const float* __restrict codebook,
                                                              const double* __restrict norms, int nodes, int dim,
@@ -334,30 +365,7 @@ __attribute__((always_inline)) inline int bounded_bmu_kernel(const float* __rest
     best_hi = hi < best_hi ? hi : best_hi;
   }
   if (!(best_hi < kHugeDistance)) return -1;
-  int count = 0;
-  int winner = -1;
-  for (int m = 0; m < nodes; ++m) {
-    const bool candidate = lo[m] <= best_hi;
-    count += candidate ? 1 : 0;
-    winner = candidate ? m : winner;
-  }
-  if (count == 1) return winner;
-  // Near ties (rare): the float distances of the nodes left, summed as the exact kernels do.
-  winner = -1;
-  float winner_d = 0.0F;
-  for (int m = 0; m < nodes; ++m) {
-    if (!(lo[m] <= best_hi)) continue;
-    float acc = 0.0F;
-    for (int d = 0; d < dim; ++d) {
-      const float diff = codebook[static_cast<std::ptrdiff_t>(d) * nodes + m] - x[d];
-      acc += diff * diff;
-    }
-    if (winner < 0 || acc < winner_d) {
-      winner = m;
-      winner_d = acc;
-    }
-  }
-  return winner;
+  return bounded_winner(codebook, nodes, dim, x, lo, best_hi);
 }
 
 using Double8 = double __attribute__((vector_size(64)));

@@ -561,145 +561,156 @@ std::optional<std::vector<experiment::ExperimentResult>> TrialEngine::run_experi
   return results;
 }
 
-std::optional<TrialEngine::Trials> TrialEngine::run_units(const std::string& stage, const StageWork& work,
-                                                          const std::string& label) {
-  const SignalGuard signals;
-  const std::size_t cell_count = work.trials.size();
-  // Every unit in order; this shard's; the ones already journaled.
-  std::vector<Unit> all;
-  for (std::size_t c = 0; c < cell_count; ++c) {
-    for (int t = 0; t < work.trials[c]; ++t) all.push_back({static_cast<int>(c), t});
-  }
-  Trials have;
-  std::unique_ptr<JournalLog> log;
-  if (options_.enabled) {
-    const fs::path stage_file = journal_files::stage(folder_, stage);
-    const fs::path log_file = journal_files::log(folder_, stage);
-    std::error_code ec;
-    if (fs::exists(stage_file, ec)) {
-      const nlohmann::json before = nlohmann::json::parse(read_file(stage_file)).at("identity");
-      if (before != work.identity) {
-        throw UsageError("--resume " + folder_.string() + ": other parameters than the folder's (" +
-                         first_difference(before, work.identity, stage + " ") + ")");
-      }
-    } else {
-      write_file_durably(stage_file,
-                         nlohmann::json{{"identity", work.identity}, {"trials_total", all.size()}}.dump(2) + "\n");
-    }
-    std::size_t dropped = 0;
-    for (const std::string& payload : JournalLog::read_valid(log_file, true, &dropped)) {
-      TrialRecord r = read_trial_record(payload);
-      if (r.cell >= static_cast<int>(cell_count) || r.trial >= work.trials[static_cast<std::size_t>(r.cell)]) {
-        throw UsageError(log_file.string() + ": a record of cell " + std::to_string(r.cell) + ", trial " +
-                         std::to_string(r.trial) + " that this run does not have");
-      }
-      have.emplace(std::pair{r.cell, r.trial}, std::move(r.result));
-    }
-    if (dropped > 0) {
-      std::fprintf(stderr, "wmaze: %s: cut %zu bytes of a record the stopped run did not finish\n",
-                   log_file.string().c_str(), dropped);
-    }
-    log = std::make_unique<JournalLog>(
-        log_file, std::chrono::milliseconds(std::llround(1000.0 * options_.sync_interval_s)));
-  }
+// The units of a stage this shard owns: the ones still to run, and the episodes done and to do (for the bar).
+struct UnitPlan {
   std::vector<Unit> todo;
   std::int64_t shard_units = 0;
   std::int64_t total_episodes = 0;
   std::int64_t done_episodes = 0;
+  [[nodiscard]] std::int64_t done_before() const { return shard_units - static_cast<std::int64_t>(todo.size()); }
+};
+
+std::unique_ptr<JournalLog> TrialEngine::open_stage(const std::string& stage, const StageWork& work, std::size_t units,
+                                                    Trials& have) {
+  const fs::path stage_file = journal_files::stage(folder_, stage);
+  const fs::path log_file = journal_files::log(folder_, stage);
+  std::error_code ec;
+  if (fs::exists(stage_file, ec)) {
+    const nlohmann::json before = nlohmann::json::parse(read_file(stage_file)).at("identity");
+    if (before != work.identity) {
+      throw UsageError("--resume " + folder_.string() + ": other parameters than the folder's (" +
+                       first_difference(before, work.identity, stage + " ") + ")");
+    }
+  } else {
+    write_file_durably(stage_file, nlohmann::json{{"identity", work.identity}, {"trials_total", units}}.dump(2) + "\n");
+  }
+  std::size_t dropped = 0;
+  for (const std::string& payload : JournalLog::read_valid(log_file, true, &dropped)) {
+    TrialRecord r = read_trial_record(payload);
+    if (r.cell >= static_cast<int>(work.trials.size()) || r.trial >= work.trials[static_cast<std::size_t>(r.cell)]) {
+      throw UsageError(log_file.string() + ": a record of cell " + std::to_string(r.cell) + ", trial " +
+                       std::to_string(r.trial) + " that this run does not have");
+    }
+    have.emplace(std::pair{r.cell, r.trial}, std::move(r.result));
+  }
+  if (dropped > 0) {
+    std::fprintf(stderr, "wmaze: %s: cut %zu bytes of a record the stopped run did not finish\n",
+                 log_file.string().c_str(), dropped);
+  }
+  return std::make_unique<JournalLog>(log_file,
+                                      std::chrono::milliseconds(std::llround(1000.0 * options_.sync_interval_s)));
+}
+
+std::int64_t TrialEngine::run_planned(const StageWork& work, const std::string& label, const UnitPlan& plan,
+                                      Trials& have, JournalLog* log) {
+  const std::vector<Unit>& todo = plan.todo;
+  const auto& executor = executor_slot();
+  const bool remote = executor != nullptr && !work.specs.empty();
+  if (work.prepare) {
+    for (const Unit& u : todo) work.prepare(u);
+  }
   const auto episodes_of_unit = [&](const Unit& u) { return work.episodes[static_cast<std::size_t>(u.cell)]; };
+  ProgressBar bar(label, "trials");
+  bar.restart(plan.done_before());
+  std::mutex progress_mutex;
+  std::atomic<std::int64_t> running_episodes{0};
+  std::int64_t finished = plan.done_before();
+  std::int64_t finished_episodes = plan.done_episodes;
+  const auto show = [&] {
+    const double f = static_cast<double>(finished_episodes + running_episodes.load()) /
+                     static_cast<double>(std::max<std::int64_t>(1, plan.total_episodes));
+    bar.update(finished, plan.shard_units, std::min(1.0, f));
+  };
+  const std::function<void()> on_episode = [&] {
+    if (g_signals.load() >= 2) throw StopNow{};
+    ++running_episodes;
+    const std::unique_lock lock(progress_mutex, std::try_to_lock);
+    if (lock.owns_lock()) show();
+  };
+  std::mutex have_mutex;
+  const auto keep = [&](const Unit& u, experiment::TrialResult r, const std::string* record) {
+    // The record is made outside the lock; only the map, the journal and the bar are shared. The record is in
+    // the journal (the page cache) before the bar counts it.
+    thread_local std::string made;  // this thread's buffer, kept from trial to trial
+    if (log != nullptr && record == nullptr) {
+      trial_record(u.cell, u.trial, r, made);
+      record = &made;
+    }
+    {
+      const std::scoped_lock lock(have_mutex);
+      have.emplace(std::pair{u.cell, u.trial}, std::move(r));
+      if (log != nullptr) log->append(*record);
+    }
+    const std::scoped_lock lock(progress_mutex);
+    ++finished;
+    finished_episodes += episodes_of_unit(u);
+    show();
+  };
+  const auto local = [&](std::size_t i) {
+    const Unit& u = todo[i];
+    experiment::TrialResult r;
+    experiment::set_observed_unit({u.cell, u.trial});  // for the live view: which trial of which cell this is
+    try {
+      r = work.run(u, on_episode);
+    } catch (const StopNow&) {
+      experiment::set_observed_unit({});
+      return;  // the second signal: this trial is dropped, the journal keeps the finished ones
+    }
+    experiment::set_observed_unit({});
+    running_episodes -= episodes_of_unit(u);
+    keep(u, std::move(r), nullptr);
+  };
+  const auto done = [&](std::size_t i, const std::string& record) {
+    const Unit& u = todo[i];
+    TrialRecord r = read_trial_record(record);
+    if (r.cell != u.cell || r.trial != u.trial) {
+      throw std::runtime_error("journal: a record of cell " + std::to_string(r.cell) + " trial " +
+                               std::to_string(r.trial) + " came back for cell " + std::to_string(u.cell) + " trial " +
+                               std::to_string(u.trial));
+    }
+    keep(u, std::move(r.result), &record);
+  };
+  const int hw = static_cast<int>(std::max(1U, std::thread::hardware_concurrency()));
+  const int wanted = work.threads > 0 ? work.threads : hw;
+  const int threads = std::clamp(wanted, 1, static_cast<int>(todo.size()));
+  const auto stopping = [] { return g_signals.load() > 0; };
+  if (remote) {
+    executor->execute(work.specs, todo, threads, local, done, stopping);
+  } else {
+    LocalExecutor().execute(work.specs, todo, threads, local, done, stopping);
+  }
+  bar.finish();
+  return finished;
+}
+
+std::optional<TrialEngine::Trials> TrialEngine::run_units(const std::string& stage, const StageWork& work,
+                                                          const std::string& label) {
+  const SignalGuard signals;
+  // Every unit in order; this shard's; the ones already journaled.
+  std::vector<Unit> all;
+  for (std::size_t c = 0; c < work.trials.size(); ++c) {
+    for (int t = 0; t < work.trials[c]; ++t) all.push_back({static_cast<int>(c), t});
+  }
+  Trials have;
+  std::unique_ptr<JournalLog> log;
+  if (options_.enabled) log = open_stage(stage, work, all.size(), have);
+  UnitPlan plan;
   for (std::size_t u = 0; u < all.size(); ++u) {
     if (static_cast<int>(u % static_cast<std::size_t>(shard_.count)) != shard_.index) continue;
-    ++shard_units;
-    const std::int64_t e = episodes_of_unit(all[u]);
-    total_episodes += e;
+    ++plan.shard_units;
+    const std::int64_t e = work.episodes[static_cast<std::size_t>(all[u].cell)];
+    plan.total_episodes += e;
     if (have.contains({all[u].cell, all[u].trial})) {
-      done_episodes += e;
+      plan.done_episodes += e;
     } else {
-      todo.push_back(all[u]);
+      plan.todo.push_back(all[u]);
     }
   }
-  const std::int64_t done_before = shard_units - static_cast<std::int64_t>(todo.size());
-  stages_[stage] = {{"trials_total", all.size()}, {"trials_in_shard", shard_units}, {"trials_done", done_before}};
+  stages_[stage] = {{"trials_total", all.size()}, {"trials_in_shard", plan.shard_units},
+                    {"trials_done", plan.done_before()}};
   write_status("running");
-
-  if (!todo.empty() && g_signals.load() == 0) {
-    const auto& executor = executor_slot();
-    const bool remote = executor != nullptr && !work.specs.empty();
-    if (work.prepare) {
-      for (const Unit& u : todo) work.prepare(u);
-    }
-
-    ProgressBar bar(label, "trials");
-    bar.restart(done_before);
-    std::mutex progress_mutex;
-    std::atomic<std::int64_t> running_episodes{0};
-    std::int64_t finished = done_before;
-    std::int64_t finished_episodes = done_episodes;
-    const auto show = [&] {
-      const double f = static_cast<double>(finished_episodes + running_episodes.load()) /
-                       static_cast<double>(std::max<std::int64_t>(1, total_episodes));
-      bar.update(finished, shard_units, std::min(1.0, f));
-    };
-    const std::function<void()> on_episode = [&] {
-      if (g_signals.load() >= 2) throw StopNow{};
-      ++running_episodes;
-      const std::unique_lock lock(progress_mutex, std::try_to_lock);
-      if (lock.owns_lock()) show();
-    };
-    std::mutex have_mutex;
-    const auto keep = [&](const Unit& u, experiment::TrialResult r, const std::string* record) {
-      // The record is made outside the lock; only the map, the journal and the bar are shared. The record is in
-      // the journal (the page cache) before the bar counts it.
-      thread_local std::string made;  // this thread's buffer, kept from trial to trial
-      if (log && record == nullptr) {
-        trial_record(u.cell, u.trial, r, made);
-        record = &made;
-      }
-      {
-        const std::scoped_lock lock(have_mutex);
-        have.emplace(std::pair{u.cell, u.trial}, std::move(r));
-        if (log) log->append(*record);
-      }
-      const std::scoped_lock lock(progress_mutex);
-      ++finished;
-      finished_episodes += episodes_of_unit(u);
-      show();
-    };
-    const auto local = [&](std::size_t i) {
-      const Unit& u = todo[i];
-      experiment::TrialResult r;
-      experiment::set_observed_unit({u.cell, u.trial});  // for the live view: which trial of which cell this is
-      try {
-        r = work.run(u, on_episode);
-      } catch (const StopNow&) {
-        experiment::set_observed_unit({});
-        return;  // the second signal: this trial is dropped, the journal keeps the finished ones
-      }
-      experiment::set_observed_unit({});
-      running_episodes -= episodes_of_unit(u);
-      keep(u, std::move(r), nullptr);
-    };
-    const auto done = [&](std::size_t i, const std::string& record) {
-      const Unit& u = todo[i];
-      TrialRecord r = read_trial_record(record);
-      if (r.cell != u.cell || r.trial != u.trial) {
-        throw std::runtime_error("journal: a record of cell " + std::to_string(r.cell) + " trial " +
-                                 std::to_string(r.trial) + " came back for cell " + std::to_string(u.cell) + " trial " +
-                                 std::to_string(u.trial));
-      }
-      keep(u, std::move(r.result), &record);
-    };
-    const int hw = static_cast<int>(std::max(1U, std::thread::hardware_concurrency()));
-    const int wanted = work.threads > 0 ? work.threads : hw;
-    const int threads = std::clamp(wanted, 1, static_cast<int>(todo.size()));
-    const auto stopping = [] { return g_signals.load() > 0; };
-    if (remote) {
-      executor->execute(work.specs, todo, threads, local, done, stopping);
-    } else {
-      LocalExecutor().execute(work.specs, todo, threads, local, done, stopping);
-    }
-    bar.finish();
-    stages_[stage]["trials_done"] = finished;
+  if (!plan.todo.empty() && g_signals.load() == 0) {
+    stages_[stage]["trials_done"] = run_planned(work, label, plan, have, log.get());
   }
   if (g_signals.load() > 0) {
     if (log) log->sync();  // every record on the disk before the status says partial

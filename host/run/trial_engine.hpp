@@ -104,6 +104,7 @@ struct ExperimentCell {
 };
 
 struct StageWork;
+struct UnitPlan;
 class JournalLog;
 
 class TrialEngine {
@@ -142,6 +143,12 @@ class TrialEngine {
 
  private:
   std::optional<Trials> run_units(const std::string& stage, const StageWork& work, const std::string& label);
+  // run_units' parts: the stage's journal (checked against the resumed folder's, its records read into `have`),
+  // then the trials this process runs, each kept (and journaled) as it finishes; returns how many are done.
+  std::unique_ptr<JournalLog> open_stage(const std::string& stage, const StageWork& work, std::size_t units,
+                                         Trials& have);
+  std::int64_t run_planned(const StageWork& work, const std::string& label, const UnitPlan& plan, Trials& have,
+                           JournalLog* log);
   void write_status(const std::string& status, const std::string& note = "");
   std::filesystem::path folder_;
   JournalOptions options_;

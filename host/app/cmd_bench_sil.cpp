@@ -4,10 +4,10 @@
 #include <asio/io_context.hpp>
 #include <chrono>
 #include <cstdio>
-#include <iostream>
 #include <memory>
 #include <vector>
 
+#include "cli/output.hpp"
 #include "cli/number_options.hpp"
 #include "run/device_run.hpp"
 #include "run/progress.hpp"
@@ -107,7 +107,7 @@ int bench_sil(const BenchArgs& a) {
                             {"command_to_reply_ms", {{"median", percentile(l.to_reply_ms, 0.5)}, {"p99", percentile(l.to_reply_ms, 0.99)}}}}},
         {"training_speed_max", {{"episodes", o.training + o.evaluation}, {"steps", r.steps}, {"robot_s", r.robot_s},
                                 {"wall_s", r.wall_s}, {"real_time_factor", rtf}, {"lockstep", lockstep}}}};
-    std::cout << j.dump(2) << '\n';
+    cli::print_json(j);
     return 0;
   }
   std::printf("wmaze bench sil (firmware %s)\n", a.firmware.c_str());

@@ -1,10 +1,10 @@
 // `wmaze devices`: the USB-serial adapters (VID:PID, serial, tty) and FireWire cameras on this machine.
 #include <cstdio>
-#include <iostream>
 #include <memory>
 
 #include <nlohmann/json.hpp>
 
+#include "cli/output.hpp"
 #include "io/serial_port.hpp"
 #include "io/usb_devices.hpp"
 #include "sil_commands.hpp"
@@ -34,19 +34,20 @@ int devices(bool json) {
     for (const auto& c : cameras) j["firewire_cameras"].push_back({{"guid", c.guid}, {"unit", c.unit}, {"vendor", c.vendor}, {"model", c.model}});
     if (!usb_note.empty()) j["usb_note"] = usb_note;
     if (!cam_note.empty()) j["firewire_note"] = cam_note;
-    std::cout << j.dump(2) << '\n';
+    cli::print_json(j);
     return 0;
   }
-  std::cout << "USB-serial adapters (name a device VID:PID or VID:PID/SERIAL in --pioneer/--ir):\n";
-  if (adapters.empty()) std::cout << "  none" << (usb_note.empty() ? "" : " (" + usb_note + ")") << '\n';
+  std::printf("USB-serial adapters (name a device VID:PID or VID:PID/SERIAL in --pioneer/--ir):\n");
+  if (adapters.empty()) std::printf("  none%s\n", usb_note.empty() ? "" : (" (" + usb_note + ")").c_str());
   for (const auto& a : adapters) {
     std::snprintf(id, sizeof id, "%04x:%04x", a.vid, a.pid);
-    std::cout << "  " << id << (a.serial.empty() ? "" : "/" + a.serial) << "  ";
-    for (const auto& t : a.ttys) std::cout << t << ' ';
-    std::cout << " " << a.manufacturer << ' ' << a.product << "  (usb " << a.sysfs_name << ")\n";
+    std::string ttys;
+    for (const auto& t : a.ttys) ttys += t + ' ';
+    std::printf("  %s%s  %s %s %s  (usb %s)\n", id, a.serial.empty() ? "" : ("/" + a.serial).c_str(), ttys.c_str(),
+                a.manufacturer.c_str(), a.product.c_str(), a.sysfs_name.c_str());
   }
-  std::cout << "FireWire cameras (libdc1394):\n";
-  if (cameras.empty()) std::cout << "  none" << (cam_note.empty() ? "" : " (" + cam_note + ")") << '\n';
+  std::printf("FireWire cameras (libdc1394):\n");
+  if (cameras.empty()) std::printf("  none%s\n", cam_note.empty() ? "" : (" (" + cam_note + ")").c_str());
   for (const auto& c : cameras) {
     std::printf("  guid %016llx unit %d  %s %s\n", static_cast<unsigned long long>(c.guid), c.unit, c.vendor.c_str(),
                 c.model.c_str());

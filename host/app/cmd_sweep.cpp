@@ -2,11 +2,11 @@
 #include <algorithm>
 #include <cstdio>
 #include <fstream>
-#include <iostream>
 #include <map>
 #include <memory>
 #include <sstream>
 
+#include "cli/output.hpp"
 #include "commands.hpp"
 #include "experiment/results.hpp"
 #include "report/report.hpp"
@@ -89,7 +89,7 @@ int sweep(const SweepArgs& a) {
   if (!results) {
     engine.finish();
     if (a.json) {
-      std::cout << nlohmann::json{{"shard", engine.shard().text()}, {"run_folder", folder.string()}}.dump(2) << '\n';
+      cli::print_json({{"shard", engine.shard().text()}, {"run_folder", folder.string()}});
     } else {
       std::printf("shard %s done: its trials are in %s; join the shards with wmaze merge\n",
                   engine.shard().text().c_str(), folder.string().c_str());
@@ -130,7 +130,7 @@ int sweep(const SweepArgs& a) {
   write_file_atomically(folder / "sweep.json", rows.dump(2) + "\n");
   engine.finish();
   if (a.json) {
-    std::cout << rows.dump(2) << '\n';
+    cli::print_json(rows);
   } else {
     std::printf("run folder: %s\n", folder.string().c_str());
   }

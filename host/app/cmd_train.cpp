@@ -1,9 +1,9 @@
 // `wmaze train`: the main job. Train the SOM (or load it), run the trials, print before/after, write the run folder.
 #include <chrono>
 #include <cstdio>
-#include <iostream>
 #include <memory>
 
+#include "cli/output.hpp"
 #include "commands.hpp"
 #include "experiment/results.hpp"
 #include "run/progress.hpp"
@@ -26,10 +26,10 @@ struct TrainArgs {
 
 void print_header(const TrainArgs& a, const LoadedScenario& scenario) {
   const world::Scenario& s = scenario.scenario;
-  std::cout << "wmaze train: scenario " << s.name << " (" << scenario.path.string() << "), seed " << a.run.seed
-            << ", " << a.run.trials << (a.run.trials == 1 ? " trial" : " trials") << " of " << a.run.training
-            << " training + " << a.run.evaluation << " evaluation episodes\n"
-            << std::flush;
+  std::printf("wmaze train: scenario %s (%s), seed %llu, %d %s of %d training + %d evaluation episodes\n",
+              s.name.c_str(), scenario.path.string().c_str(), static_cast<unsigned long long>(a.run.seed), a.run.trials,
+              a.run.trials == 1 ? "trial" : "trials", a.run.training, a.run.evaluation);
+  std::fflush(stdout);
 }
 
 void print_setup(const TrainArgs& a, const world::Scenario& s, const Prepared& p) {
@@ -104,7 +104,7 @@ int train(const TrainArgs& a) {
   if (!results) {
     engine.finish();
     if (a.json) {
-      std::cout << nlohmann::json{{"shard", engine.shard().text()}, {"run_folder", folder.string()}}.dump(2) << '\n';
+      cli::print_json({{"shard", engine.shard().text()}, {"run_folder", folder.string()}});
     } else {
       std::printf("  shard %s done: its trials are in %s; join the shards with wmaze merge\n",
                   engine.shard().text().c_str(), folder.string().c_str());
@@ -115,7 +115,7 @@ int train(const TrainArgs& a) {
   TrialEngine::write_results(folder, r, run_extra(a.run, p));
   engine.finish();
   if (a.json) {
-    std::cout << train_json(a, s, r, folder, run_seconds).dump(2) << '\n';
+    cli::print_json(train_json(a, s, r, folder, run_seconds));
   } else {
     print_result(a, scenario, r, folder);
   }

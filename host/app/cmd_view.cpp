@@ -1,8 +1,8 @@
 // `wmaze view RUN_FOLDER`: serves the run folder's episodes, paths and scenario to the view page until Ctrl-C.
+#include "cli/output.hpp"
 #include "cmd_view.hpp"
 
 #include <cstdio>
-#include <iostream>
 #include <memory>
 #include <thread>
 
@@ -44,12 +44,14 @@ int serve(const ViewArgs& a) {
                  a.at.c_str());
   }
   if (a.json) {
-    std::cout << nlohmann::json{{"url", server->url()}, {"folder", a.folder}, {"episodes", episodes}, {"paths", paths}}
-                     .dump()
-              << std::endl;
+    std::printf("%s\n", nlohmann::json{{"url", server->url()}, {"folder", a.folder}, {"episodes", episodes}, {"paths", paths}}
+                            .dump()
+                            .c_str());
+    std::fflush(stdout);
   } else {
-    std::cout << "wmaze view: " << a.folder << " (" << episodes << " episodes, " << paths << " recorded paths) at "
-              << server->url() << "  (Ctrl-C to stop)" << std::endl;
+    std::printf("wmaze view: %s (%zu episodes, %zu recorded paths) at %s  (Ctrl-C to stop)\n", a.folder.c_str(),
+                static_cast<std::size_t>(episodes), static_cast<std::size_t>(paths), server->url().c_str());
+    std::fflush(stdout);
   }
   if (a.exit_after_s > 0.0) {
     std::this_thread::sleep_for(std::chrono::duration<double>(a.exit_after_s));

@@ -14,7 +14,6 @@
 #include <optional>
 #include <cstdio>
 #include <cstdlib>
-#include <iostream>
 #include <memory>
 #include <mutex>
 #include <stdexcept>
@@ -286,13 +285,13 @@ int root_rank(int argc, char** argv) {
   try {
     return run();
   } catch (const wmaze::world::ScenarioError& e) {
-    std::cerr << "wmaze-mpi: " << e.what() << '\n';
+    std::fprintf(stderr, "wmaze-mpi: %s\n", e.what());
     return 2;
   } catch (const wmaze::app::UsageError& e) {
-    std::cerr << "wmaze-mpi: " << e.what() << '\n';
+    std::fprintf(stderr, "wmaze-mpi: %s\n", e.what());
     return 2;
   } catch (const std::exception& e) {
-    std::cerr << "wmaze-mpi: " << e.what() << '\n';
+    std::fprintf(stderr, "wmaze-mpi: %s\n", e.what());
     return 1;
   }
 }

@@ -2,7 +2,7 @@
 # engine, the live view's feed, and the robots the trials run on (simulated, rendered cameras, the SIL devices).
 #
 # wmaze_run_vision: the camera side (vision config, camera perception), also used without the experiments.
-add_library(wmaze_run_vision STATIC vision_app.cpp camera_perception.cpp)
+add_library(wmaze_run_vision STATIC vision_app.cpp vision_analysis.cpp camera_perception.cpp)
 target_include_directories(wmaze_run_vision PUBLIC ${PROJECT_SOURCE_DIR}/host ${PROJECT_SOURCE_DIR})
 target_link_libraries(wmaze_run_vision PUBLIC wmaze_render wmaze_vision wmaze_camera wmaze::cli wmaze::files
   nlohmann_json::nlohmann_json)

@@ -63,9 +63,10 @@ std::unique_ptr<PipelinePerception> sim_socket_perception(const std::string& spe
   return p;
 }
 
-vision::VisionConfig vision_config_for(const std::string& requested, const std::string& scenario_name) {
+vision::VisionConfig vision_config_for(const std::string& requested, const std::string& scenario_name,
+                                       const std::string& option) {
   if (!requested.empty()) {
-    if (!std::filesystem::exists(requested)) throw VisionInputError("--vision-config: no such file: " + requested);
+    if (!std::filesystem::exists(requested)) throw VisionInputError(option + ": no such file: " + requested);
     return vision::load_vision_config(requested);
   }
   for (const std::string& name : {scenario_name, std::string("lab")}) {

@@ -50,7 +50,9 @@ class PipelinePerception {
                                                                         int expected_size = 0);
 
 // The vision config: `requested` if given, else scenarios/vision/SCENARIO.toml when shipped, else
-// scenarios/vision/lab.toml, else the built-in defaults. Throws VisionInputError / VisionConfigError.
-[[nodiscard]] vision::VisionConfig vision_config_for(const std::string& requested, const std::string& scenario_name);
+// scenarios/vision/lab.toml, else the built-in defaults. Throws VisionInputError (naming `option`, the command's
+// option that gave `requested`) / VisionConfigError.
+[[nodiscard]] vision::VisionConfig vision_config_for(const std::string& requested, const std::string& scenario_name,
+                                                     const std::string& option = "--vision-config");
 
 }  // namespace wmaze::app

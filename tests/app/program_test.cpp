@@ -7,6 +7,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -158,6 +159,38 @@ TEST(Program, reproduce_and_render_print_their_results_as_json) {
   }
   EXPECT_FALSE(g.at("perceptual_vector").empty());
   fs::remove_all(dir);
+}
+
+// vision --camera: one result per frame set, printed as a line or gathered into one JSON document; the same seed
+// gives the same vectors in both.
+TEST(Program, vision_from_cameras_prints_the_same_frames_as_text_and_as_json) {
+  const std::string args = "vision --camera sim:local --camera sim:local --frames 3 --seed 7 --no-overlay --quiet";
+  const Ran j = wmaze::test::run_command(std::string(WMAZE_PROGRAM) + " " + args + " --json 2>/dev/null");
+  ASSERT_EQ(j.code, 0) << j.output;
+  const nlohmann::json doc = nlohmann::json::parse(j.output);
+  ASSERT_EQ(doc.at("frames").size(), 3u);
+  EXPECT_TRUE(doc.at("ended").is_null());
+  EXPECT_FALSE(doc.at("stopped").get<bool>());
+  const Ran t = wmaze::test::run_command(std::string(WMAZE_PROGRAM) + " " + args + " 2>/dev/null");
+  ASSERT_EQ(t.code, 0) << t.output;
+  std::istringstream lines(t.output);
+  std::string line;
+  std::size_t f = 0;
+  while (std::getline(lines, line)) {
+    const auto at = line.find("vector: ");
+    if (at == std::string::npos) continue;
+    ASSERT_LT(f, doc.at("frames").size()) << t.output;
+    const nlohmann::json& frame = doc.at("frames")[f];
+    EXPECT_EQ(frame.at("frame").get<std::size_t>(), f);
+    ASSERT_EQ(frame.at("cameras").size(), 2u);
+    for (const auto& cam : frame.at("cameras")) EXPECT_FALSE(cam.at("panels").empty());
+    std::istringstream numbers(line.substr(at + 8));
+    std::vector<float> printed;
+    for (float x; numbers >> x;) printed.push_back(x);
+    EXPECT_EQ(printed, frame.at("perceptual_vector").get<std::vector<float>>()) << line;
+    ++f;
+  }
+  EXPECT_EQ(f, 3u) << t.output;
 }
 
 TEST(Program, train_writes_a_run_folder_and_a_json_summary) {

@@ -3,8 +3,8 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
-#include <opencv2/imgcodecs.hpp>
 
+#include "codecs/codecs.hpp"
 #include "sim/world/blob_finder.hpp"
 #include "sim/world/render.hpp"
 #include "run/vision_app.hpp"
@@ -65,7 +65,7 @@ int run_render(const RenderOptions& o) {
     const world::Lighting light = world::draw_lighting(renderer.params(), rng);
     renderer.render(pose, c, light, rng, image);
     const std::string stem = "cam" + std::to_string(c);
-    if (!cv::imwrite((dir / (stem + ".png")).string(), image)) throw VisionInputError("cannot write " + (dir / (stem + ".png")).string());
+    if (!codecs::imwrite((dir / (stem + ".png")).string(), image)) throw VisionInputError("cannot write " + (dir / (stem + ".png")).string());
     vision::save_calibration(dir / (stem + ".yml"), calibration_of(renderer.lens(c)));
     const auto panels = renderer.truth(pose, c);
     truth["cameras"].push_back({{"image", stem + ".png"},

@@ -19,6 +19,6 @@ add_library(wmaze_camera
   stop_signal.cpp)
 add_library(wmaze::camera ALIAS wmaze_camera)
 target_include_directories(wmaze_camera PUBLIC ${PROJECT_SOURCE_DIR}/host)
-target_link_libraries(wmaze_camera PUBLIC ${OpenCV_LIBS} PRIVATE wmaze_io nlohmann_json::nlohmann_json PkgConfig::libdc1394
+target_link_libraries(wmaze_camera PUBLIC opencv_core opencv_imgproc wmaze::codecs PRIVATE wmaze_io nlohmann_json::nlohmann_json PkgConfig::libdc1394
   PkgConfig::libpng PkgConfig::libjpeg)
 wmaze_warnings(wmaze_camera)

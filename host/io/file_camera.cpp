@@ -3,7 +3,6 @@
 
 #include <algorithm>
 #include <cctype>
-#include <opencv2/imgcodecs.hpp>
 
 #include "io/image_file.hpp"
 
@@ -30,7 +29,7 @@ FileCamera::FileCamera(const fs::path& path) : path_(path) {
 }
 
 bool FileCamera::do_grab(cv::Mat& bgr) {
-  if (video_.isOpened()) return video_.read(bgr);
+  if (video_.is_open()) return video_.read(bgr);
   if (next_ >= files_.size()) return false;
   const fs::path& f = files_[next_++];
   bgr = read_image(f);
@@ -38,7 +37,7 @@ bool FileCamera::do_grab(cv::Mat& bgr) {
 }
 
 std::string FileCamera::do_describe() const {
-  if (video_.isOpened()) return "video " + path_.string();
+  if (video_.is_open()) return "video " + path_.string();
   return "images in " + path_.string() + " (" + std::to_string(files_.size()) + ")";
 }
 

@@ -2,10 +2,10 @@
 #pragma once
 
 #include <filesystem>
-#include <opencv2/videoio.hpp>
 #include <vector>
 
 #include "camera_source.hpp"
+#include "codecs/codecs.hpp"
 
 namespace wmaze::io {
 
@@ -25,7 +25,7 @@ class FileCamera final : public CameraSource {
   std::filesystem::path path_;
   std::vector<std::filesystem::path> files_;
   std::size_t next_ = 0;
-  cv::VideoCapture video_;
+  codecs::VideoReader video_;
 };
 
 }  // namespace wmaze::io

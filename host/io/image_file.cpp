@@ -9,7 +9,9 @@
 #include <csetjmp>
 #include <cstdio>
 #include <fstream>
-#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgcodecs.hpp>  // the flags; the codecs come from the plugin
+
+#include "codecs/codecs.hpp"
 #include <optional>
 
 namespace wmaze::io {
@@ -132,7 +134,7 @@ cv::Mat read_image(const fs::path& path) {
   std::string failure;
   HeldStderr held;
   try {
-    image = cv::imread(file, cv::IMREAD_COLOR);
+    image = codecs::imread(file, cv::IMREAD_COLOR);
   } catch (const cv::Exception& e) {
     failure = "its decoder failed";  // OpenCV's own text names its source files, not the problem
   }

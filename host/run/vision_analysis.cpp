@@ -4,8 +4,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <opencv2/imgcodecs.hpp>
 
+#include "codecs/codecs.hpp"
 #include "io/dc1394_camera.hpp"
 #include "io/file_camera.hpp"
 #include "io/function_camera.hpp"
@@ -69,7 +69,7 @@ ImageResult analyse_image(const VisionRequest& o, const vision::VisionConfig& co
     fs::path dir = o.overlay_dir.empty() ? fs::path(in.path).parent_path() : fs::path(o.overlay_dir);
     if (!dir.empty()) fs::create_directories(dir);
     r.overlay = (dir / (fs::path(in.path).stem().string() + "_overlay.png")).string();
-    if (!cv::imwrite(r.overlay, vision::draw_overlay(pipeline, in.frame, r.found, r.reference))) {
+    if (!codecs::imwrite(r.overlay, vision::draw_overlay(pipeline, in.frame, r.found, r.reference))) {
       throw VisionInputError("cannot write " + r.overlay);
     }
   }
@@ -203,7 +203,9 @@ std::optional<FrameSetResult> next_frame_set(const VisionRequest& o, CameraRig& 
     if (!o.overlay_dir.empty()) {
       fs::create_directories(o.overlay_dir);
       const fs::path p = fs::path(o.overlay_dir) / ("frame" + std::to_string(f) + "_cam" + std::to_string(i) + "_overlay.png");
-      cv::imwrite(p.string(), vision::draw_overlay(*rig.pipelines[i], frame, set.panels.back()));
+      if (!codecs::imwrite(p.string(), vision::draw_overlay(*rig.pipelines[i], frame, set.panels.back()))) {
+        throw VisionInputError("cannot write " + p.string());
+      }
     }
   }
   vision::perceptual_vector(rig.config, set.panels, set.vector);

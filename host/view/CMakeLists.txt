@@ -22,7 +22,7 @@ add_library(wmaze::view ALIAS wmaze_view)
 target_include_directories(wmaze_view PUBLIC ${PROJECT_SOURCE_DIR}/host ${PROJECT_SOURCE_DIR} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(wmaze_view
   PUBLIC wmaze_experiment wmaze_learn wmaze_world wmaze::cli nlohmann_json::nlohmann_json Threads::Threads
-         ${OpenCV_LIBS}  # camera images: the frames rendered runs show, JPEG-encoded (cv::imencode)
+         opencv_core wmaze::codecs  # camera images: the frames rendered runs show, JPEG-encoded
   PRIVATE Boost::headers wmaze::files)
 # Beast and Asio as Boost packages them, inside this library only (the rest of wmaze uses standalone Asio).
 target_compile_definitions(wmaze_view PRIVATE BOOST_ASIO_NO_DEPRECATED BOOST_BEAST_USE_STD_STRING_VIEW)

@@ -18,9 +18,10 @@
 #include <stdexcept>
 #include <thread>
 
-#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgcodecs.hpp>  // the flags; the codecs come from the plugin
 
 #include "assets.hpp"
+#include "codecs/codecs.hpp"
 #include "cli/numbers.hpp"
 #include "foxglove.hpp"
 
@@ -655,7 +656,7 @@ void Server::Impl::take_frames() {
   std::vector<unsigned char> jpeg;
   for (const cv::Mat& f : frames) {
     jpeg.clear();
-    if (!f.empty() && cv::imencode(".jpg", f, jpeg, {cv::IMWRITE_JPEG_QUALITY, 70})) {
+    if (!f.empty() && codecs::imencode(".jpg", f, jpeg, {cv::IMWRITE_JPEG_QUALITY, 70})) {
       frames_jpeg.push_back(foxglove::base64(std::string_view(reinterpret_cast<const char*>(jpeg.data()), jpeg.size())));
     }
   }

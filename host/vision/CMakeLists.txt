@@ -8,5 +8,5 @@ add_library(wmaze_vision
   compare.cpp)
 add_library(wmaze::vision ALIAS wmaze_vision)
 target_include_directories(wmaze_vision PUBLIC ${PROJECT_SOURCE_DIR}/host)
-target_link_libraries(wmaze_vision PUBLIC Eigen3::Eigen ${OpenCV_LIBS} PRIVATE wmaze::files)
+target_link_libraries(wmaze_vision PUBLIC Eigen3::Eigen opencv_core opencv_imgproc opencv_calib3d PRIVATE wmaze::files)
 wmaze_warnings(wmaze_vision)

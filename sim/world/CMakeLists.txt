@@ -15,5 +15,5 @@ add_library(wmaze_render
   render.cpp
   render_chessboard.cpp)
 target_include_directories(wmaze_render PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(wmaze_render PUBLIC wmaze_world ${OpenCV_LIBS})
+target_link_libraries(wmaze_render PUBLIC wmaze_world opencv_core opencv_imgproc opencv_calib3d)
 wmaze_warnings(wmaze_render)

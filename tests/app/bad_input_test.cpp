@@ -12,7 +12,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
-#include <opencv2/imgcodecs.hpp>
+#include "codecs/codecs.hpp"
 #include <regex>
 #include <set>
 #include <sstream>
@@ -144,7 +144,7 @@ TEST(BadInput, the_sweep_grid_reads_numbers_as_the_options_do) {
 TEST(BadInput, field_of_view_must_lie_between_0_and_180_degrees) {
   const fs::path dir = scratch("fov");
   const fs::path image = dir / "frame.png";
-  ASSERT_TRUE(cv::imwrite(image.string(), cv::Mat(48, 64, CV_8UC3, cv::Scalar(40, 120, 200))));
+  ASSERT_TRUE(wmaze::codecs::imwrite(image.string(), cv::Mat(48, 64, CV_8UC3, cv::Scalar(40, 120, 200))));
   for (const char* fov : {"0", "180", "1e9", "-5"}) {
     const Ran r = wmaze("vision --no-overlay --fov " + std::string(fov) + " " + image.string());
     EXPECT_EQ(r.code, 2) << fov;
@@ -157,12 +157,12 @@ TEST(BadInput, field_of_view_must_lie_between_0_and_180_degrees) {
 TEST(BadInput, an_image_one_pixel_tall_is_refused_not_a_crash) {
   const fs::path dir = scratch("one-row");
   const fs::path image = dir / "row.png";
-  ASSERT_TRUE(cv::imwrite(image.string(), cv::Mat(1, 640, CV_8UC3, cv::Scalar(0, 0, 255))));
+  ASSERT_TRUE(wmaze::codecs::imwrite(image.string(), cv::Mat(1, 640, CV_8UC3, cv::Scalar(0, 0, 255))));
   const Ran r = wmaze("vision --no-overlay --fov 60 " + image.string());
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_TRUE(says(r, image.string() + ": 640 x 1 is too small")) << r.output;
   const fs::path two = dir / "two.png";
-  ASSERT_TRUE(cv::imwrite(two.string(), cv::Mat(2, 640, CV_8UC3, cv::Scalar(0, 0, 255))));
+  ASSERT_TRUE(wmaze::codecs::imwrite(two.string(), cv::Mat(2, 640, CV_8UC3, cv::Scalar(0, 0, 255))));
   EXPECT_EQ(wmaze("vision --no-overlay --fov 60 " + two.string()).code, 0);
   fs::remove_all(dir);
 }
@@ -171,7 +171,7 @@ TEST(BadInput, an_image_over_8192_px_is_refused_and_the_limit_is_in_the_help) {
   const fs::path dir = scratch("big");
   for (const char* ext : {".png", ".jpg", ".bmp"}) {
     const fs::path image = dir / (std::string("wide") + ext);
-    ASSERT_TRUE(cv::imwrite(image.string(), cv::Mat(2, 8193, CV_8UC3, cv::Scalar(10, 20, 30))));
+    ASSERT_TRUE(wmaze::codecs::imwrite(image.string(), cv::Mat(2, 8193, CV_8UC3, cv::Scalar(10, 20, 30))));
     const Ran r = wmaze("vision --no-overlay --fov 60 " + image.string());
     EXPECT_EQ(r.code, 2) << ext;
     EXPECT_TRUE(says(r, image.string() + ": 8193 x 2 is larger than 8192 x 8192 px")) << r.output;
@@ -183,7 +183,7 @@ TEST(BadInput, an_image_over_8192_px_is_refused_and_the_limit_is_in_the_help) {
 TEST(BadInput, unreadable_images_and_calibrations_name_the_file_in_our_words) {
   const fs::path dir = scratch("unreadable");
   const fs::path image = dir / "frame.png";
-  ASSERT_TRUE(cv::imwrite(image.string(), cv::Mat(48, 64, CV_8UC3, cv::Scalar(40, 120, 200))));
+  ASSERT_TRUE(wmaze::codecs::imwrite(image.string(), cv::Mat(48, 64, CV_8UC3, cv::Scalar(40, 120, 200))));
   const fs::path cut = dir / "cut.png";
   {
     std::ifstream in(image, std::ios::binary);

@@ -193,6 +193,33 @@ TEST(Program, vision_from_cameras_prints_the_same_frames_as_text_and_as_json) {
   EXPECT_EQ(f, 3u) << t.output;
 }
 
+// The programs start without OpenCV's image and video codecs (and the ~230 libraries they bring); the first
+// image read or written opens the plugin beside bin/, and a program copied without it says which file is missing.
+TEST(Program, starts_without_the_image_codecs_and_opens_their_plugin_for_an_image) {
+  for (const std::string program : {WMAZE_PROGRAM, WMAZE_SIM_PROGRAM}) {
+    const Ran ldd = wmaze::test::run_command("ldd " + program + " 2>&1");
+    ASSERT_EQ(ldd.code, 0) << ldd.output;
+    for (const char* lib : {"libopencv_imgcodecs", "libopencv_videoio", "libgdal", "libavcodec", "libgstreamer"}) {
+      EXPECT_EQ(ldd.output.find(lib), std::string::npos) << program << " links " << lib;
+    }
+  }
+  const fs::path dir = scratch("codecs");
+  ASSERT_EQ(run("render --pose 2,2,0 --quiet --out " + (dir / "ren").string()).code, 0);
+  const Ran found = run("vision --no-overlay " + (dir / "ren" / "cam0.png").string());
+  ASSERT_EQ(found.code, 0) << found.output;
+  EXPECT_NE(found.output.find("panel(s)"), std::string::npos) << found.output;
+  // The same program without lib/wmaze/ beside its bin/.
+  fs::create_directories(dir / "alone" / "bin");
+  fs::copy_file(WMAZE_PROGRAM, dir / "alone" / "bin" / "wmaze");
+  const std::string alone = (dir / "alone" / "bin" / "wmaze").string();
+  EXPECT_EQ(wmaze::test::run_command(alone + " --version").code, 0);
+  const Ran missing = wmaze::test::run_command(alone + " vision --no-overlay " + (dir / "ren" / "cam0.png").string() + " 2>&1");
+  EXPECT_EQ(missing.code, 1) << missing.output;
+  EXPECT_NE(missing.output.find((dir / "alone" / "lib" / "wmaze" / "libwmaze_codecs.so").string()), std::string::npos)
+      << missing.output;
+  fs::remove_all(dir);
+}
+
 TEST(Program, train_writes_a_run_folder_and_a_json_summary) {
   const fs::path dir = scratch("train-json");
   const Ran r = run("train --no-cache --trials 2 --training 10 --evaluation 8 --json --out " + (dir / "run").string());

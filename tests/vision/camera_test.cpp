@@ -3,7 +3,7 @@
 
 #include <filesystem>
 #include <fstream>
-#include <opencv2/imgcodecs.hpp>
+#include "codecs/codecs.hpp"
 #include <unistd.h>
 
 #include "io/camera_source.hpp"
@@ -36,7 +36,7 @@ TEST(FileCamera, replays_a_folder_of_images_in_name_order_then_ends) {
   const fs::path dir = fs::temp_directory_path() / ("wmaze_camera_test_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   for (int i : {2, 0, 1}) {
-    cv::imwrite((dir / ("frame" + std::to_string(i) + ".png")).string(), cv::Mat(4, 6, CV_8UC3, cv::Scalar(i, i, i)));
+    ASSERT_TRUE(wmaze::codecs::imwrite((dir / ("frame" + std::to_string(i) + ".png")).string(), cv::Mat(4, 6, CV_8UC3, cv::Scalar(i, i, i))));
   }
   std::ofstream(dir / "notes.txt") << "not an image";
   FileCamera cam(dir);

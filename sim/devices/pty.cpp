@@ -62,6 +62,13 @@ bool Pty::client_read() {
 void Pty::hang_up() {
   if (inotify_ >= 0 && watch_ >= 0) ::inotify_rm_watch(inotify_, watch_);
   watch_ = -1;
+  // The link goes with the device, as /dev/ttyUSB0 goes when its adapter is unplugged: left behind, it would
+  // name a /dev/pts number the kernel hands to the next pty opened on the machine (another simulator's, say), and
+  // a client reconnecting meanwhile would open that one.
+  if (master_ >= 0 && !link_.empty()) {
+    std::error_code ec;
+    std::filesystem::remove(link_, ec);
+  }
   if (slave_ >= 0) ::close(slave_);
   if (master_ >= 0) ::close(master_);
   slave_ = master_ = -1;

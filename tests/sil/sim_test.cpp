@@ -15,6 +15,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <numbers>
@@ -34,6 +35,8 @@
 
 namespace wmaze {
 namespace {
+
+namespace fs = std::filesystem;
 
 using std::chrono::milliseconds;
 using Bytes = std::vector<std::uint8_t>;
@@ -602,10 +605,13 @@ TEST_P(SimFaults, the_client_reconnects_after_a_hang_up) {
   ASSERT_TRUE(c.wait_sips(5));
   const std::uint64_t before = c.state().sips;
   EXPECT_EQ(sim->control("hangup pioneer 300"), "ok");
+  // The link is gone while the device is (its /dev/pts number may go to another pty meanwhile), then back.
+  EXPECT_FALSE(fs::exists(fs::symlink_status(sim->pioneer()))) << sim->pioneer();
   EXPECT_FALSE(c.wait_sips(50));
   EXPECT_TRUE(c.lost());
   ASSERT_TRUE(c.reconnect());
   EXPECT_TRUE(c.wait_sips(5));
+  EXPECT_TRUE(fs::is_symlink(sim->pioneer())) << sim->pioneer();
   EXPECT_GT(c.state().sips, before + 5);
   EXPECT_EQ(stat(*sim)["pioneer"]["hang_ups"].get<int>(), 1);
   EXPECT_GE(c.stats().reconnects, 1u);

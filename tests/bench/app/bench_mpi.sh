@@ -3,6 +3,8 @@
 # the results compared byte for byte (docs/performance.md §3). A measurement, not a ctest test. The ranks are
 # not bound to cores (--bind-to none): on a machine shared with other work a bound rank can be left on a busy core.
 #   tests/bench/app/bench_mpi.sh [BUILD_DIR] [RANKS] [-- REPRODUCE ARGS]   (default: build 2 -- sweep-som20 --trials 25)
+# MPIRUN_ARGS adds options to mpirun, e.g. one node's shared memory only (Open MPI then loads fewer components):
+#   MPIRUN_ARGS="--mca pml ob1 --mca btl self,vader --mca mtl ^ofi,psm,psm2" tests/bench/app/bench_mpi.sh
 set -euo pipefail
 build=$(realpath "${1:-build}")
 ranks=${2:-2}
@@ -20,12 +22,13 @@ echo "load average before: $(cut -d' ' -f1-3 /proc/loadavg)"
 one=$(seconds "$build/bin/wmaze" reproduce "${run[@]}" --threads 1 --quiet --out "$tmp/one")
 # The ceiling the machine gives right now: the same process with N threads.
 threads=$(seconds "$build/bin/wmaze" reproduce "${run[@]}" --threads "$ranks" --quiet --out "$tmp/threads")
-many=$(seconds mpirun --oversubscribe --bind-to none -np "$ranks" "$build/bin/wmaze-mpi" reproduce "${run[@]}" --threads 1 --quiet --out "$tmp/mpi")
+read -r -a extra <<< "${MPIRUN_ARGS:-}"
+many=$(seconds mpirun --oversubscribe --bind-to none "${extra[@]}" -np "$ranks" "$build/bin/wmaze-mpi" reproduce "${run[@]}" --threads 1 --quiet --out "$tmp/mpi")
 echo "load average after:  $(cut -d' ' -f1-3 /proc/loadavg)"
 cells=$(find "$tmp/one" -name episodes.csv | wc -l)
 printf 'reproduce %s\n' "${run[*]}"
 printf '  one process, one thread:       %7.1f s\n' "$one"
-printf '  mpirun --bind-to none -np %d, one thread each: %7.1f s\n' "$ranks" "$many"
+printf '  mpirun --bind-to none %s-np %d, one thread each: %7.1f s\n' "${MPIRUN_ARGS:+$MPIRUN_ARGS }" "$ranks" "$many"
 printf '  one process, %d threads:        %7.1f s\n' "$ranks" "$threads"
 printf '  throughput ratio: %.2fx with %d ranks (%d threads in one process: %.2fx)\n' \
   "$(awk -v a="$one" -v b="$many" 'BEGIN { print a / b }')" "$ranks" "$ranks" "$(awk -v a="$one" -v b="$threads" 'BEGIN { print a / b }')"

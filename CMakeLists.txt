@@ -27,7 +27,7 @@ endif()
 enable_testing()
 include(WmazeDependencies)
 
-foreach(dir protocol tools/cli tools/files firmware sim host tests)
+foreach(dir protocol tools/cli tools/files tools/view firmware sim host tests)
   if(EXISTS ${PROJECT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

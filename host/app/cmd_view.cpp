@@ -10,6 +10,7 @@
 #include "run/run_options.hpp"
 #include "view/live.hpp"
 #include "view/replay.hpp"
+#include "view/options.hpp"
 #include "view/server.hpp"
 
 namespace wmaze::app {
@@ -70,16 +71,7 @@ void add_view_command(CLI::App& app, std::function<int()>& run_fn) {
       ->required();
   cmd->add_option("--view", args->at, "Serve at [HOST:]PORT (127.0.0.1 unless a host is named; port 0: any free one)")
       ->capture_default_str()
-      ->check(CLI::Validator(
-          [](std::string& text) {
-            try {
-              (void)view::parse_endpoint("port", text);
-            } catch (const std::invalid_argument& e) {
-              return std::string(e.what());
-            }
-            return std::string();
-          },
-          "[HOST:]PORT"));
+      ->check(view::endpoint_check());
   cmd->add_option("--exit-after", args->exit_after_s, "Stop serving after this many seconds (0: at Ctrl-C)")
       ->check(cli::range(0.0, 1e7));
   cmd->add_flag("--json", args->json, "Print the URL and what was loaded as one JSON line");

@@ -1,4 +1,4 @@
-// LiveFeed: the latest state of the trial shown, the finished episodes, and the controls.
+// LiveFeed: the store filled from the episode loop (the trial shown, the finished episodes, the learner's events).
 #include "feed.hpp"
 
 #include <cmath>
@@ -19,13 +19,7 @@ namespace {
 thread_local bool this_thread_followed = false;
 
 constexpr auto kPublishPeriod = std::chrono::milliseconds(33);  // ~30 samples a second at most
-constexpr std::size_t kRecentTrails = 5;
 constexpr auto kFramePeriod = std::chrono::milliseconds(500);
-
-std::int64_t unix_ms() {
-  return std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::system_clock::now().time_since_epoch())
-      .count();
-}
 
 // The greedy action and its value per state, for the learners with a table or a critic over the SOM's states to
 // ask (WMtk, naive Q, SR over SOM nodes; the place-cell learners have no per-node values).
@@ -64,10 +58,11 @@ void read_values(const learn::Learner& learner, int states, std::vector<int>& gr
 }  // namespace
 
 LiveFeed::LiveFeed(int episodes_per_trial, double platform_x_m, double platform_y_m, int nodes)
-    : episodes_per_trial_(episodes_per_trial), nodes_(nodes), platform_x_m_(platform_x_m), platform_y_m_(platform_y_m) {
-  sample_.platform_x_m = platform_x_m;
-  sample_.platform_y_m = platform_y_m;
-}
+    : Store(platform_x_m, platform_y_m),
+      episodes_per_trial_(episodes_per_trial),
+      nodes_(nodes),
+      platform_x_m_(platform_x_m),
+      platform_y_m_(platform_y_m) {}
 
 namespace {
 // The trial of the calling thread as the view counts it: (cell, trial) of the unit the trial engine set, else the
@@ -102,26 +97,13 @@ void LiveFeed::begin_episode(const experiment::EpisodeContext& context) {
   trail_.clear();
 }
 
-void LiveFeed::wait_while_paused(bool followed) {
-  if (!paused_.load(std::memory_order_relaxed)) return;
-  std::unique_lock lock(pause_mutex_);
-  pause_changed_.wait(lock, [&] {
-    if (!paused_.load()) return true;
-    if (followed && step_tokens_.load() > 0) {
-      step_tokens_.fetch_sub(1);
-      return true;
-    }
-    return false;
-  });
-}
-
 void LiveFeed::decision(experiment::Robot& robot, const learn::Learner& learner, const Eigen::VectorXf& perception,
                         int state, int node, int action) {
   const bool followed = this_thread_followed;
   wait_while_paused(followed);
   if (!followed) return;
-  const bool watched = viewers_.load(std::memory_order_relaxed) > 0;
-  const double speed = speed_.load(std::memory_order_relaxed);
+  const bool watched = this->watched();
+  const double speed = this->speed();
   auto now = watched || speed > 0.0 ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{};
   if (speed > 0.0) {
     if (next_move_ > now) {
@@ -131,9 +113,9 @@ void LiveFeed::decision(experiment::Robot& robot, const learn::Learner& learner,
     next_move_ = std::max(next_move_, now - std::chrono::seconds(1)) +
                  std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(1.0 / speed));
   }
-  if (platform_request_.load(std::memory_order_relaxed) && platform_request_.exchange(false)) {
-    const double x = request_x_m_.load();
-    const double y = request_y_m_.load();
+  double x = 0.0;
+  double y = 0.0;
+  if (take_platform_request(x, y)) {
     std::string notice;
     try {
       robot.set_goal(x, y);
@@ -143,8 +125,7 @@ void LiveFeed::decision(experiment::Robot& robot, const learn::Learner& learner,
     } catch (const std::exception& e) {
       notice = std::string("platform not moved: ") + e.what();
     }
-    const std::scoped_lock lock(notice_mutex_);
-    notice_ = notice;
+    set_notice(std::move(notice));
   }
   ++step_;
   if (!watched) return;  // nobody looks: a page that connects later sees the next decisions and every episode
@@ -154,18 +135,13 @@ void LiveFeed::decision(experiment::Robot& robot, const learn::Learner& learner,
   if (now - last_frames_ >= kFramePeriod) {
     if (const auto* cameras = dynamic_cast<const CameraFrames*>(&robot)) {
       last_frames_ = now;
-      std::vector<cv::Mat> frames = cameras->annotated_frames();
-      std::unique_lock lock(sample_mutex_, std::try_to_lock);
-      if (lock.owns_lock()) {
-        frames_ = std::move(frames);
-        ++frames_version_;
-      }
+      offer_frames(cameras->annotated_frames());
     }
   }
   const experiment::Pose p = robot.pose();
   trail_.push_back({static_cast<float>(p.x_m), static_cast<float>(p.y_m)});
   // ~30 samples a second; every decision when the run is slowed down or single-stepped.
-  if (speed > 0.0 || paused_.load(std::memory_order_relaxed) || now - last_publish_ >= kPublishPeriod) {
+  if (speed > 0.0 || paused() || now - last_publish_ >= kPublishPeriod) {
     publish(robot, learner, perception, state, node, action);
     last_publish_ = now;
   }
@@ -173,38 +149,33 @@ void LiveFeed::decision(experiment::Robot& robot, const learn::Learner& learner,
 
 void LiveFeed::publish(experiment::Robot& robot, const learn::Learner& learner, const Eigen::VectorXf& perception,
                        int state, int node, int action) {
-  std::unique_lock lock(sample_mutex_, std::try_to_lock);
-  if (!lock.owns_lock()) return;  // the server is copying: this frame is skipped, the run goes on
-  LiveSample& s = sample_;
-  s.version = next_version_++;
-  s.published_unix_ms = unix_ms();
-  s.cell = cell_;
-  s.trial = context_.trial;
-  s.phase = static_cast<int>(context_.phase);
-  s.episode = context_.episode;
-  s.step = step_;
-  s.pose = robot.pose();
-  s.trail = trail_;
-  s.perception.assign(perception.data(), perception.data() + perception.size());
-  s.node = node;
-  s.state = state;
-  s.action = action;
-  s.platform_x_m = platform_x_m_;
-  s.platform_y_m = platform_y_m_;
-  read_values(learner, nodes_, s.greedy, s.value);
-  const learn::WmtkCritic* critic = critic_of(learner);
-  s.trace_length = critic != nullptr ? static_cast<int>(critic->trace_length()) : -1;
-  s.td_error = critic != nullptr ? critic->td_error() : NAN;
-  const auto* ns = dynamic_cast<const learn::NonStationaryLearner*>(&learner);
-  s.forgetting = ns != nullptr ? ns->forgetting_factor() : NAN;
+  // The server is copying: this frame is skipped, the run goes on.
+  try_publish([&](LiveSample& s) {
+    s.cell = cell_;
+    s.trial = context_.trial;
+    s.phase = static_cast<int>(context_.phase);
+    s.episode = context_.episode;
+    s.step = step_;
+    const experiment::Pose p = robot.pose();
+    s.pose = {p.x_m, p.y_m, p.heading_rad};
+    s.trail = trail_;
+    s.perception.assign(perception.data(), perception.data() + perception.size());
+    s.node = node;
+    s.state = state;
+    s.action = action;
+    s.platform_x_m = platform_x_m_;
+    s.platform_y_m = platform_y_m_;
+    read_values(learner, nodes_, s.greedy, s.value);
+    const learn::WmtkCritic* critic = critic_of(learner);
+    s.trace_length = critic != nullptr ? static_cast<int>(critic->trace_length()) : -1;
+    s.td_error = critic != nullptr ? critic->td_error() : NAN;
+    const auto* ns = dynamic_cast<const learn::NonStationaryLearner*>(&learner);
+    s.forgetting = ns != nullptr ? ns->forgetting_factor() : NAN;
+  });
 }
 
-void LiveFeed::add_event(const std::string& kind, const std::string& text) {
-  LearnerEvent e{0, context_.trial, static_cast<int>(context_.phase), context_.episode, step_, kind, text};
-  const std::scoped_lock lock(sample_mutex_);  // only when something happened: rare, waiting here is fine
-  e.serial = ++event_serial_;
-  events_.push_back(std::move(e));
-  if (events_.size() > kKeptEvents) events_.erase(events_.begin());
+void LiveFeed::add_learner_event(const std::string& kind, const std::string& text) {
+  add_event({0, context_.trial, static_cast<int>(context_.phase), context_.episode, step_, kind, text});
 }
 
 // Called at every decision of the trial shown while a client looks: compares the learner with the last decision.
@@ -227,116 +198,31 @@ void LiveFeed::note_learner(const learn::Learner& learner) {
     } else {
       std::snprintf(text, sizeof text, "forgetting off (f_p was %.4f)", last_forgetting_);
     }
-    add_event("forgetting", text);
+    add_learner_event("forgetting", text);
   }
   last_forgetting_ = f;
   if (ns->resets() != last_resets_) {
-    add_event("reset", "weights reset to the trial's initial ones (short-term reward fell below the long-term)");
+    add_learner_event("reset", "weights reset to the trial's initial ones (short-term reward fell below the long-term)");
     last_resets_ = ns->resets();
   }
   if (ns->alarms() != last_alarms_) {
     std::snprintf(text, sizeof text, "change-point alarm (CUSUM %.1f): every weight decayed towards mu once", ns->cusum());
-    add_event("alarm", text);
+    add_learner_event("alarm", text);
     last_alarms_ = ns->alarms();
   }
-}
-
-bool LiveFeed::copy_frames_if_newer(std::uint64_t seen, std::vector<cv::Mat>& out, std::uint64_t& version) const {
-  const std::scoped_lock lock(sample_mutex_);
-  if (frames_version_ == seen) return false;
-  out = frames_;  // the images are shared, not copied: the feed never writes into them again
-  version = frames_version_;
-  return true;
-}
-
-std::uint64_t LiveFeed::copy_events(std::uint64_t after, std::vector<LearnerEvent>& out) const {
-  const std::scoped_lock lock(sample_mutex_);
-  for (const LearnerEvent& e : events_) {
-    if (e.serial > after) out.push_back(e);
-  }
-  return event_serial_;
 }
 
 void LiveFeed::end_episode(const experiment::EpisodeRecord& record) {
   const std::pair<int, int> unit = unit_of(record.trial);
   // The trail first: once the count below says the trial shown is done, another thread may take over trail_.
-  if (this_thread_followed) {
-    const std::scoped_lock lock(sample_mutex_);  // once an episode: waiting here is as cheap as the copy
-    recent_trails_.push_back(trail_);
-    if (recent_trails_.size() > kRecentTrails) recent_trails_.erase(recent_trails_.begin());
-    ++trails_version_;
-  }
-  {
-    const std::scoped_lock lock(episodes_mutex_);
-    episodes_.push_back({unit.first, unit.second, static_cast<int>(record.phase), record.episode, record.start_index,
-                         record.moves, record.found, record.goal_segment});
-  }
+  if (this_thread_followed) add_recent_trail(trail_);
+  add_episode({unit.first, unit.second, static_cast<int>(record.phase), record.episode, record.start_index,
+               record.moves, record.found, record.goal_segment});
   const std::scoped_lock lock(follow_mutex_);
   const int n = ++episodes_of_trial_[unit];
   if (unit == followed_ && n >= episodes_per_trial_) {
     this_thread_followed = false;  // this thread touches the shown trial's state no more
   }
-}
-
-bool LiveFeed::copy_sample_if_newer(std::uint64_t seen, LiveSample& out) const {
-  const std::scoped_lock lock(sample_mutex_);
-  if (sample_.version <= seen) return false;
-  out = sample_;
-  return true;
-}
-
-std::size_t LiveFeed::copy_episodes(std::size_t from, std::vector<EpisodeRow>& out) const {
-  const std::scoped_lock lock(episodes_mutex_);
-  for (std::size_t i = from; i < episodes_.size(); ++i) out.push_back(episodes_[i]);
-  return std::max(from, episodes_.size());
-}
-
-std::size_t LiveFeed::episodes_done() const {
-  const std::scoped_lock lock(episodes_mutex_);
-  return episodes_.size();
-}
-
-std::uint64_t LiveFeed::copy_recent_trails(std::uint64_t seen, std::vector<std::vector<TrailPoint>>& out) const {
-  const std::scoped_lock lock(sample_mutex_);
-  if (trails_version_ != seen) out = recent_trails_;
-  return trails_version_;
-}
-
-void LiveFeed::set_links(const LinkCounters& links) {
-  std::unique_lock lock(sample_mutex_, std::try_to_lock);
-  if (lock.owns_lock()) links_ = links;
-}
-
-std::optional<LinkCounters> LiveFeed::links() const {
-  const std::scoped_lock lock(sample_mutex_);
-  return links_;
-}
-
-void LiveFeed::pause(bool on) {
-  {
-    const std::scoped_lock lock(pause_mutex_);
-    paused_ = on;
-    if (!on) step_tokens_ = 0;
-  }
-  pause_changed_.notify_all();
-}
-
-void LiveFeed::single_step() {
-  {
-    const std::scoped_lock lock(pause_mutex_);
-    if (!paused_) return;
-    step_tokens_.fetch_add(1);
-  }
-  pause_changed_.notify_all();
-}
-
-void LiveFeed::set_speed(double moves_per_s) { speed_ = std::isfinite(moves_per_s) && moves_per_s > 0 ? moves_per_s : 0.0; }
-
-void LiveFeed::move_platform(double x_m, double y_m) {
-  if (!std::isfinite(x_m) || !std::isfinite(y_m)) return;
-  request_x_m_ = x_m;
-  request_y_m_ = y_m;
-  platform_request_ = true;
 }
 
 void LiveFeed::restart(int episodes_per_trial, double platform_x_m, double platform_y_m, int nodes) {
@@ -350,31 +236,9 @@ void LiveFeed::restart(int episodes_per_trial, double platform_x_m, double platf
   platform_x_m_ = platform_x_m;
   platform_y_m_ = platform_y_m;
   last_publish_ = {};
-  {
-    const std::scoped_lock lock(sample_mutex_);
-    sample_ = LiveSample{};  // version 0: nothing published in this stage yet (next_version_ goes on rising)
-    sample_.platform_x_m = platform_x_m;
-    sample_.platform_y_m = platform_y_m;
-    recent_trails_.clear();
-    ++trails_version_;
-    events_.clear();
-    frames_.clear();
-    ++frames_version_;
-  }
+  reset(platform_x_m, platform_y_m);
   watched_learner_ = nullptr;
   last_frames_ = {};
-  const std::scoped_lock lock(episodes_mutex_);
-  episodes_.clear();
-}
-
-void LiveFeed::mark_finished() {
-  finished_ = true;
-  pause(false);
-}
-
-std::string LiveFeed::last_notice() const {
-  const std::scoped_lock lock(notice_mutex_);
-  return notice_;
 }
 
 }  // namespace wmaze::view

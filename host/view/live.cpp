@@ -7,7 +7,9 @@
 
 #include "cli/number_options.hpp"
 #include "experiment/observer.hpp"
-#include "scene.hpp"
+#include "node_map.hpp"
+#include "view/options.hpp"
+#include "view/scene.hpp"
 
 namespace wmaze::view {
 
@@ -15,16 +17,7 @@ void add_view_options(CLI::App& cmd, ViewOptions& o) {
   cmd.add_option("--view", o.view,
                  "Serve a live view of the run at [HOST:]PORT (127.0.0.1 unless a host is named; port 0: any free "
                  "one); open the URL it prints")
-      ->check(CLI::Validator(
-          [](std::string& text) {
-            try {
-              (void)parse_endpoint("port", text);
-            } catch (const std::invalid_argument& e) {
-              return std::string(e.what());
-            }
-            return std::string();
-          },
-          "[HOST:]PORT"));
+      ->check(endpoint_check());
   cmd.add_option("--view-speed", o.speed, "Moves per second of the trial shown (0: as fast as it runs)")
       ->check(cli::range(0.0, 10000.0))
       ->capture_default_str();
@@ -56,14 +49,7 @@ LiveView::LiveView(const ViewOptions& options, const world::Scenario& scenario, 
                                      som != nullptr ? som->nodes() : 0);
   feed_->set_speed(options.speed);
   server_ = std::make_unique<Server>(at, live_hello(scenario, som, run), feed_.get());
-  if (!is_loopback(at.host)) {
-    std::fprintf(stderr,
-                 "wmaze: warning: --view %s listens beyond this machine: whoever reaches it sees the run and can "
-                 "pause it\n",
-                 options.view.c_str());
-  }
-  std::fprintf(stderr, "wmaze: live view at %s (Foxglove: ws://%s)\n", server_->url().c_str(),
-               server_->url().substr(7).c_str());
+  announce("wmaze", "--view", options.view, at, *server_, "sees the run and can pause it");
   if (options.wait) {
     std::fprintf(stderr, "wmaze: waiting for a page (or a Foxglove client) to connect and be ready...\n");
     while (!server_->wait_for_client(std::chrono::seconds(1))) {
@@ -104,13 +90,7 @@ LiveView::~LiveView() {
     std::fprintf(stderr, "wmaze: the run is over; the view stays at %s until Ctrl-C\n", server_->url().c_str());
     wait_for_interrupt();
   }
-  const ServerStats s = server_->stats();
-  std::fprintf(stderr,
-               "wmaze: view served %lld page(s), %lld Foxglove client(s); %lld frame(s) sent, %lld skipped for slow "
-               "clients; %lld client(s) dropped, %lld connection(s) refused\n",
-               static_cast<long long>(s.pages), static_cast<long long>(s.foxglove), static_cast<long long>(s.frames_sent),
-               static_cast<long long>(s.frames_skipped), static_cast<long long>(s.dropped),
-               static_cast<long long>(s.refused));
+  print_stats("wmaze", *server_);
 }
 
 namespace {

@@ -9,7 +9,7 @@
 
 #include "feed.hpp"
 #include "learn/som.hpp"
-#include "server.hpp"
+#include "view/server.hpp"
 #include "sim/world/scenario.hpp"
 
 namespace wmaze::view {

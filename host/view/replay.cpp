@@ -12,7 +12,8 @@
 #include "cli/numbers.hpp"
 #include "files/csv.hpp"
 #include "learn/som.hpp"
-#include "scene.hpp"
+#include "node_map.hpp"
+#include "view/scene.hpp"
 #include "sim/world/scenario.hpp"
 
 namespace wmaze::view {

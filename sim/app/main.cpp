@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <iostream>
 #include <stdexcept>
 #include <string>
@@ -19,6 +20,8 @@
 #include "sim/devices/qemu_board.hpp"
 #include "sim/devices/simulator.hpp"
 #include "sim/world/scenario.hpp"
+#include "sim_view.hpp"
+#include "view/options.hpp"
 
 namespace {
 
@@ -101,6 +104,7 @@ struct Args {
   bool own_link_dir = false;
   bool lockstep = false;
   std::string watchdog = "robot";
+  std::string view;  // --view [HOST:]PORT; empty: no view
   int inter_byte_timeout_ms = wmaze::firmware::link::kDefaultInterByteTimeoutMs;
 };
 
@@ -136,6 +140,11 @@ void add_options(CLI::App& app, Args& a) {
                  "A silence this long (ms of robot time) inside a frame abandons it, on both devices (0: never; "
                  "host firmware only)")
       ->check(CLI::Range(0, 60000));
+  app.add_option("--view", a.view,
+                 "Serve a live view of what the simulator knows (true pose and trail, platform, arena, sonar, IR "
+                 "detector, link counters) at [HOST:]PORT, for a browser or Foxglove: 127.0.0.1 unless a host is "
+                 "named (then with a warning); port 0: any free one; the URL goes to stderr (docs/view.md)")
+      ->check(wmaze::view::endpoint_check());
   wmaze::cli::check_numbers(app);
 }
 
@@ -231,8 +240,11 @@ wmaze::sim::SimOptions sim_options(Args& a) {
 }
 
 // Starts the simulator, announces its status (stdout, and --status atomically), and runs it until a stop signal.
-void run_simulator(wmaze::sim::SimOptions o, const std::string& status_file) {
+void run_simulator(wmaze::sim::SimOptions o, const std::string& status_file, wmaze::sim::SimView* view) {
   wmaze::sim::Simulator sim(std::move(o));
+  if (view != nullptr) {
+    sim.set_watcher([view](const wmaze::sim::Simulator& s) { view->observe(s); }, wmaze::sim::SimView::kPeriodMs);
+  }
   sim.start();
   const std::string status = sim.status_json();
   if (!status_file.empty()) {
@@ -265,8 +277,20 @@ int main(int argc, char** argv) {
     std::cerr << "wmaze-sim: " << e.what() << '\n';
     return 2;
   }
+  // The view first: an address that cannot be used is bad input (exit code 2), found before any pty is made.
+  std::unique_ptr<wmaze::sim::SimView> view;
+  if (!args.view.empty()) {
+    std::string command = "wmaze-sim";
+    for (int i = 1; i < argc; ++i) command += std::string(" ") + argv[i];
+    try {
+      view = std::make_unique<wmaze::sim::SimView>(args.view, o.scenario, command);
+    } catch (const std::exception& e) {
+      std::cerr << "wmaze-sim: " << e.what() << '\n';
+      return 2;
+    }
+  }
   try {
-    run_simulator(std::move(o), args.status_file);
+    run_simulator(std::move(o), args.status_file, view.get());
   } catch (const std::exception& e) {
     std::cerr << "wmaze-sim: " << e.what() << '\n';
     return 1;

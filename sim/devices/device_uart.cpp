@@ -92,6 +92,7 @@ void DeviceUart::flush_delayed() {
 
 std::size_t DeviceUart::do_write(std::span<const std::uint8_t> bytes) {
   bytes_out_ += bytes.size();
+  ++writes_;
   if (transport_ == nullptr) return bytes.size();  // no client: the line is open, the bytes go nowhere
   if (!rates_.any()) {
     put(bytes);

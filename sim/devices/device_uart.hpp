@@ -52,6 +52,8 @@ class DeviceUart final : public hal::Uart {
   // client can read, so what the max-speed clock waits for.
   [[nodiscard]] std::uint64_t bytes_sent() const { return bytes_sent_; }
   [[nodiscard]] std::uint64_t bytes_in() const { return bytes_in_; }
+  // Writes the device made: the firmware's links write one frame a call, so its frames sent.
+  [[nodiscard]] std::uint64_t writes() const { return writes_; }
   // Writes whose release time has come (delayed bytes); called every tick.
   void flush_delayed();
 
@@ -92,6 +94,7 @@ class DeviceUart final : public hal::Uart {
   };
   std::deque<Held> held_out_;
   std::uint64_t bytes_out_ = 0;
+  std::uint64_t writes_ = 0;
   std::uint64_t bytes_sent_ = 0;
   std::uint64_t bytes_in_ = 0;
   std::uint64_t bytes_delivered_ = 0;

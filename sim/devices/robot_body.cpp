@@ -20,15 +20,18 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 
 RobotBody::RobotBody(const world::Scenario& scenario, const BodyOptions& options)
     : scenario_(&scenario), options_(options), rng_(options.noise_seed) {
+  last_range_m_.fill(std::numeric_limits<double>::infinity());
   reset();
 }
 
 void RobotBody::reset() {
+  ++placements_;
   pose_ = scenario_->starts.empty() ? world::Pose{scenario_->centre().x, scenario_->centre().y, 0.0}
                                     : scenario_->starts.front();
 }
 
 void RobotBody::set_pose(const world::Pose& pose) {
+  ++placements_;
   pose_ = pose;
   pose_.heading_rad = world::wrap_angle(pose_.heading_rad);
   // Keep the body inside (as World::place does): push the centre out to the radius.
@@ -134,7 +137,9 @@ void RobotBody::do_fire(std::uint8_t disc) {
     return;
   }
   // The echo is taken at the firing pose; the scheduler collects it on its next tick.
-  echo_ = {disc, static_cast<std::uint16_t>(std::lround(sonar_range_m(disc) * 1000.0))};
+  const double range_m = sonar_range_m(disc);
+  last_range_m_[disc] = range_m;
+  echo_ = {disc, static_cast<std::uint16_t>(std::lround(range_m * 1000.0))};
   pending_echo_ = true;
 }
 

@@ -56,6 +56,10 @@ class RobotBody final : public hal::Drive,
 
   // Range the disc would echo at the current pose, metres (the cone's nearest wall, capped).
   [[nodiscard]] double sonar_range_m(int disc);
+  // The range of the disc's last firing, metres (infinity: not fired yet); for watchers, which must not fire.
+  [[nodiscard]] double last_range_m(int disc) const { return last_range_m_[static_cast<std::size_t>(disc)]; }
+  // How many times the body was put somewhere (SIM_SET_POSE, SIM_RESET, the control socket's pose).
+  [[nodiscard]] std::uint64_t placements() const { return placements_; }
   // The level IR channel i reads now.
   [[nodiscard]] std::uint8_t ir_level(int channel) const;
   [[nodiscard]] bool over_platform() const;
@@ -107,6 +111,8 @@ class RobotBody final : public hal::Drive,
   double right_mm_ = 0.0;
   double travelled_m_ = 0.0;
   bool pending_echo_ = false;
+  std::array<double, 16> last_range_m_;
+  std::uint64_t placements_ = 0;
   hal::SonarEcho echo_{};
   int simstat_mode_ = 0;  // SIM_STAT: 0 off, 2 one per SIP
   std::uint16_t sim_interval_ms_ = 100;

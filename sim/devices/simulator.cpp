@@ -217,6 +217,18 @@ bool Simulator::link_open(Device d) const {
   return d == Device::kPioneer ? server_->link().is_open() : board_->link().is_open();
 }
 
+void Simulator::set_watcher(Watcher watcher, int period_ms) {
+  watcher_ = std::move(watcher);
+  watch_period_ms_ = std::max(period_ms, 1);
+  next_watch_ms_ = 0;
+}
+
+void Simulator::watch(std::int64_t wall) {
+  if (!watcher_ || wall < next_watch_ms_) return;
+  next_watch_ms_ = wall + watch_period_ms_;
+  watcher_(*this);
+}
+
 void Simulator::tick() {
   ++now_ms_;
   for (Port& p : ports_) p.uart->set_now(now_ms_);
@@ -248,6 +260,7 @@ DeviceCounters Simulator::counters(Device d) const {
   c.bad_checksums = dc.spans(protocol::RejectCause::kBadChecksum);
   c.faults = p.uart->fault_counters();
   c.hang_ups = p.hang_ups;
+  c.frames_sent = qemu_ ? qemu_->session_packets(static_cast<int>(d)) : p.uart->writes();
   return c;
 }
 
@@ -478,6 +491,7 @@ void Simulator::run_lockstep(const std::atomic<bool>& stop) {
   while (!stop.load(std::memory_order_relaxed) && !quit_) {
     const std::int64_t wall = wall_ms();
     reopen_ports(wall);
+    watch(wall);
     for (Port& p : ports_) p.uart->prefetch();
     const std::array<LinkCounts, kLockstepLinks> counts = lockstep_counts();
     if (!lockstep_->in_step(counts, wall)) {
@@ -609,6 +623,7 @@ void Simulator::run(const std::atomic<bool>& stop) {
   while (!stop.load(std::memory_order_relaxed) && !quit_) {
     const std::int64_t wall = wall_ms();
     reopen_ports(wall);
+    watch(wall);
     std::int64_t wait_us = 1000;  // how long to sleep in poll() while a port waits
     switch (max_speed ? pace_clock(wall, wait_us) : ClockStep::kFollowWall) {
       case ClockStep::kRun:

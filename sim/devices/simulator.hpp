@@ -5,6 +5,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -62,6 +63,8 @@ struct DeviceCounters {
   std::uint32_t bad_checksums = 0;
   FaultCounters faults{};
   std::uint32_t hang_ups = 0;
+  // Frames the device sent its client (host firmware: its links' writes; QEMU: the session packets relayed).
+  std::uint64_t frames_sent = 0;
 };
 
 class Simulator {
@@ -86,6 +89,15 @@ class Simulator {
   [[nodiscard]] const firmware::arcos::Server& server() const { return *server_; }
   [[nodiscard]] const firmware::ir::Board& board() const { return *board_; }
   [[nodiscard]] DeviceCounters counters(Device d) const;
+  // Whether the device's client has a session open (its handshake done, not closed since).
+  [[nodiscard]] bool link_open(Device d) const;
+  // The firmware runs under QEMU (processor in the loop): the host port's cores (server(), board()) stand idle.
+  [[nodiscard]] bool on_qemu() const { return qemu_ != nullptr; }
+  [[nodiscard]] const world::Scenario& scenario() const { return options_.scenario; }
+  // A watcher of the running simulator (wmaze-sim --view): run() calls it between two ticks, at most once every
+  // period_ms of wall time. It only reads, so a run with one is the run without (and must not take long).
+  using Watcher = std::function<void(const Simulator&)>;
+  void set_watcher(Watcher watcher, int period_ms);
   // Faults on demand: close the device's pty now, bring a new one back (same link) after down_ms of wall time.
   void hang_up(Device d, int down_ms);
   void set_faults(Device d, const FaultRates& rates);
@@ -152,8 +164,9 @@ class Simulator {
   ClockStep pace_clock(std::int64_t wall, std::int64_t& wait_us);
   void tick_until_written();
   void follow_wall(std::int64_t wall, double speed, WallAnchor& anchor);
-  bool link_open(Device d) const;
   void service_io(int timeout_ms);
+  // Calls the watcher when its period is over.
+  void watch(std::int64_t wall);
   void service_io_us(std::int64_t timeout_us);
   void accept_clients(int listen_fd, std::vector<Client>& clients);
   void serve_camera(Client& c);
@@ -197,6 +210,9 @@ class Simulator {
   // Further descriptors service_io polls (the QEMU sockets), and what it saw on them.
   std::vector<int> extra_poll_fds_;
   std::vector<short> extra_revents_;
+  Watcher watcher_;
+  int watch_period_ms_ = 33;
+  std::int64_t next_watch_ms_ = 0;
 };
 
 }  // namespace wmaze::sim

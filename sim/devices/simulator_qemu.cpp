@@ -75,6 +75,7 @@ void Simulator::run_qemu(const std::atomic<bool>& stop) {
   while (!stop.load(std::memory_order_relaxed) && !quit_) {
     const std::int64_t wall = wall_ms();
     reopen_ports(wall);
+    watch(wall);
     service_io_us(timeout_us);
     // Reads from before this round's writes do not count.
     for (Port& p : ports_) {

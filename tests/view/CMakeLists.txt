@@ -4,7 +4,7 @@ if(TARGET wmaze_view)
   find_package(Boost 1.74 REQUIRED)
   add_executable(view_test view_test.cpp)
   target_link_libraries(view_test PRIVATE wmaze_view GTest::gtest_main Boost::headers)  # a Beast client in one test
-  # Beast as host/view builds it (the same templates must have the same layout in both).
+  # Beast as tools/view builds it (the same templates must have the same layout in both).
   target_compile_definitions(view_test PRIVATE WMAZE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" BOOST_ASIO_NO_DEPRECATED
                                                BOOST_BEAST_USE_STD_STRING_VIEW)
   wmaze_warnings(view_test)
@@ -16,7 +16,7 @@ find_program(NODE_EXECUTABLE node)
 if(NODE_EXECUTABLE AND TARGET wmaze)
   set(node_tests live foxglove bad_clients reproduce events camera)
   if(TARGET wmaze-sim AND TARGET wmaze_robot)
-    list(APPEND node_tests sil)  # sim-run: wmaze-sim next to wmaze
+    list(APPEND node_tests sil sim)  # sim-run: wmaze-sim next to wmaze (sim: wmaze-sim --view)
   endif()
   foreach(name IN LISTS node_tests)
     add_test(NAME view_${name}_test

@@ -16,6 +16,7 @@
 #include "experiment/observer.hpp"
 #include "view/feed.hpp"
 #include "view/replay.hpp"
+#include "view/node_map.hpp"
 #include "view/scene.hpp"
 #include "view/server.hpp"
 

@@ -1,5 +1,5 @@
-// What the page and Foxglove draw that does not change while a run goes on: the arena of the scenario, and the
-// map of which SOM node wins where (from the world's own perception on a grid, computed once per SOM).
+// The map of which SOM node wins where, for the page (from the world's own perception on a grid, computed once
+// per SOM).
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -9,9 +9,6 @@
 #include "sim/world/scenario.hpp"
 
 namespace wmaze::view {
-
-// Walls, panels (colour, ends), platform, starts, robot radius, bounds, cameras: arena frame, metres.
-[[nodiscard]] nlohmann::json scene_json(const world::Scenario& scenario);
 
 // The winning node of each grid cell: cells of `cell_m` over the bounding box, row-major from the low corner;
 // the winner is the node that wins most often over eight headings at the cell's centre (-1 where the robot's

@@ -10,7 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "feed.hpp"
+#include "store.hpp"
 
 namespace wmaze::view {
 
@@ -47,7 +47,7 @@ class Server {
  public:
   // hello: the part every page gets first (scene, SOM map, mode; a replay's episodes and paths). feed: the live
   // run, or nullptr for a replay. Throws std::runtime_error when the address cannot be used.
-  Server(const Endpoint& endpoint, nlohmann::json hello, LiveFeed* feed, const Limits& limits = {});
+  Server(const Endpoint& endpoint, nlohmann::json hello, Store* feed, const Limits& limits = {});
   ~Server();
   Server(const Server&) = delete;
   Server& operator=(const Server&) = delete;

@@ -8,7 +8,7 @@
 #include <string_view>
 #include <vector>
 
-#include "feed.hpp"
+#include "store.hpp"
 
 namespace wmaze::view::foxglove {
 
@@ -19,9 +19,10 @@ enum class Channel : std::uint32_t { pose = 1, scene = 2, learning = 3, percepti
 // {"op":"serverInfo",...} and {"op":"advertise","channels":[...]}.
 [[nodiscard]] nlohmann::json server_info(const std::string& name);
 // with_links: also the link channel (runs over serial links: sim-run, run, reproduce --sil); with_images: the
-// camera channel (rendered runs).
-[[nodiscard]] nlohmann::json advertise(bool with_links, bool with_images = false);
-[[nodiscard]] bool known_channel(std::uint32_t id, bool with_links, bool with_images = false);
+// camera channel (rendered runs); with_learner false: not the learning, perception and learner channels (a stream
+// with no learner: wmaze-sim's).
+[[nodiscard]] nlohmann::json advertise(bool with_links, bool with_images = false, bool with_learner = true);
+[[nodiscard]] bool known_channel(std::uint32_t id, bool with_links, bool with_images = false, bool with_learner = true);
 
 // Message payloads (JSON text), each after its channel's schema.
 [[nodiscard]] std::string pose_message(const LiveSample& s, std::uint64_t stamp_ns);

@@ -157,11 +157,19 @@ json server_info(const std::string& name) {
           {"metadata", {{"program", "wmaze"}}}};
 }
 
-json advertise(bool with_links, bool with_images) {
+namespace {
+bool learner_channel(std::uint32_t id) {
+  return id == static_cast<std::uint32_t>(Channel::learning) || id == static_cast<std::uint32_t>(Channel::perception) ||
+         id == static_cast<std::uint32_t>(Channel::som);
+}
+}  // namespace
+
+json advertise(bool with_links, bool with_images, bool with_learner) {
   json list = json::array();
   for (const ChannelInfo& c : channels()) {
     if (c.id == Channel::links && !with_links) continue;
     if (c.id == Channel::camera && !with_images) continue;
+    if (!with_learner && learner_channel(static_cast<std::uint32_t>(c.id))) continue;
     list.push_back({{"id", static_cast<std::uint32_t>(c.id)},
                     {"topic", c.topic},
                     {"encoding", "json"},
@@ -172,9 +180,10 @@ json advertise(bool with_links, bool with_images) {
   return {{"op", "advertise"}, {"channels", list}};
 }
 
-bool known_channel(std::uint32_t id, bool with_links, bool with_images) {
+bool known_channel(std::uint32_t id, bool with_links, bool with_images, bool with_learner) {
   if (id == static_cast<std::uint32_t>(Channel::links) && !with_links) return false;
   if (id == static_cast<std::uint32_t>(Channel::camera) && !with_images) return false;
+  if (!with_learner && learner_channel(id)) return false;
   for (const ChannelInfo& c : channels()) {
     if (static_cast<std::uint32_t>(c.id) == id) return true;
   }

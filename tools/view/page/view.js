@@ -53,8 +53,8 @@ function onHello(m) {
   eventsShown = -1;
   lastSomDraw = -Infinity;  // the SOM table and the learner line of the new stage at the next frame
   view.mode = m.mode;
-  document.body.className = m.mode;
-  $("mode").textContent = m.mode === "replay" ? "replay" : "live";
+  document.body.className = m.mode + (m.simulator ? " simulator" : "");
+  $("mode").textContent = m.mode === "replay" ? "replay" : m.simulator ? "simulator, live" : "live";
   $("command").textContent = m.mode === "replay" ? m.folder : (m.command || "");
   buildSom();
   if (m.mode === "replay") {
@@ -138,7 +138,11 @@ function status() {
   lastStatusAt = now;
   const s = view.state;
   let text = view.connected ? "connected" : "not connected";
-  if (view.mode === "live" && s) {
+  if (view.mode === "live" && s && view.hello && view.hello.simulator) {
+    // wmaze-sim: its virtual time, and how often the robot was put somewhere (SIM_SET_POSE: an episode's start).
+    text += ` | virtual time ${((s.clock_ms || 0) / 1000).toFixed(1)} s | placed ${s.episode ?? 0} times`;
+    if (s.finished) text += " | simulator stopped";
+  } else if (view.mode === "live" && s) {
     text += ` | trial ${s.trial ?? "-"} ${PHASES[s.phase] ?? ""} episode ${s.episode ?? "-"} step ${s.step ?? "-"}`;
     text += ` | episodes done <span id="episodes-done">${view.episodesDone}</span>`;
     if (s.paused) text += " | PAUSED";

@@ -1,4 +1,4 @@
-// The page's files (host/view/page/), embedded in the program by the build (tools/cmake/embed_files.cmake).
+// The page's files (tools/view/page/), embedded in the program by the build (tools/cmake/embed_files.cmake).
 #pragma once
 
 #include <span>

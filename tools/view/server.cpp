@@ -1,5 +1,5 @@
 // The view server on Boost.Beast: one io_context on one thread, so the sessions need no locks between them; the
-// run's state comes in through LiveFeed's short copies.
+// run's state comes in through the store's short copies (store.hpp).
 #include "server.hpp"
 
 #include <boost/asio/ip/tcp.hpp>
@@ -79,7 +79,7 @@ struct Server::Impl {
   Limits limits;
   json hello;
   std::string hello_text;
-  LiveFeed* feed;
+  Store* feed;
   // Optional so that ~Impl destroys them first: the handlers still queued hold sessions, whose slots count here.
   std::optional<net::io_context> io{std::in_place, 1};
   std::optional<tcp::acceptor> acceptor{std::in_place, *io};
@@ -110,10 +110,11 @@ struct Server::Impl {
   std::optional<LinkCounters> links;
   std::uint64_t links_version = 0;  // counts the changes of `links`
   bool with_images = false;  // a rendered run: camera images for the page and Foxglove
+  bool with_learner = true;  // false: a stream with no learner (wmaze-sim): no learning, perception, learner channels
   std::vector<cv::Mat> frames;
   std::uint64_t frames_version = 0;
   std::vector<std::string> frames_jpeg;  // base64, encoded here (the io thread), not by the run
-  std::vector<LearnerEvent> events;  // the last LiveFeed::kKeptEvents
+  std::vector<LearnerEvent> events;  // the last Store::kKeptEvents
   std::uint64_t events_serial = 0;
 
   mutable std::mutex stats_mutex;
@@ -271,7 +272,7 @@ struct Session : std::enable_shared_from_this<Session> {
   }
 
   void on_control(const json& m) {
-    LiveFeed* feed = server.feed;
+    Store* feed = server.feed;
     const std::string op = m.value("op", "");
     if (feed == nullptr) return;  // a replay has nothing to control on the server
     if (op == "pause") {
@@ -301,7 +302,7 @@ struct Session : std::enable_shared_from_this<Session> {
           continue;
         }
         const auto channel = s["channelId"].get<std::uint32_t>();
-        if (!foxglove::known_channel(channel, server.with_links, server.with_images)) continue;
+        if (!foxglove::known_channel(channel, server.with_links, server.with_images, server.with_learner)) continue;
         const auto id = s["id"].get<std::uint32_t>();
         subscriptions[id] = channel;
         sent_version[id] = 0;
@@ -353,7 +354,7 @@ struct Session : std::enable_shared_from_this<Session> {
   // Foxglove: advertises the channels of the run shown not advertised yet, unadvertises those it no longer has
   // (a stage of reproduce with or without links or images).
   void advertise() {
-    const json all = foxglove::advertise(server.with_links, server.with_images);
+    const json all = foxglove::advertise(server.with_links, server.with_images, server.with_learner);
     std::set<std::uint32_t> now;
     json fresh = json::array();
     for (const json& c : all["channels"]) {
@@ -665,7 +666,7 @@ void Server::Impl::take_frames() {
 bool Server::Impl::take_events() {
   const std::uint64_t serial_before = events_serial;
   events_serial = feed->copy_events(events_serial, events);
-  if (events.size() > LiveFeed::kKeptEvents) events.erase(events.begin(), events.end() - LiveFeed::kKeptEvents);
+  if (events.size() > Store::kKeptEvents) events.erase(events.begin(), events.end() - Store::kKeptEvents);
   return events_serial != serial_before;
 }
 
@@ -695,6 +696,7 @@ json Server::Impl::state_json() const {
     s["greedy"] = l.greedy;
     s["value"] = l.value;
     s["platform"] = {l.platform_x_m, l.platform_y_m};
+    if (l.clock_ms >= 0) s["clock_ms"] = l.clock_ms;
     if (l.trace_length >= 0) {
       s["learner"] = {{"trace_length", l.trace_length}, {"td_error", std::isfinite(l.td_error) ? json(l.td_error) : json()},
                       {"forgetting", std::isfinite(l.forgetting) ? json(l.forgetting) : json()}};
@@ -759,6 +761,7 @@ void Server::Impl::restart(json new_hello) {
   events_serial = 0;
   with_links = hello.value("links", false);
   with_images = hello.value("images", false);
+  with_learner = hello.value("learner", true);
   frames.clear();
   frames_jpeg.clear();
   state = json();
@@ -785,7 +788,7 @@ void Server::Impl::tick() {
   });
 }
 
-Server::Server(const Endpoint& endpoint, json hello, LiveFeed* feed, const Limits& limits)
+Server::Server(const Endpoint& endpoint, json hello, Store* feed, const Limits& limits)
     : impl_(std::make_unique<Impl>()) {
   Impl& s = *impl_;
   s.limits = limits;
@@ -793,6 +796,7 @@ Server::Server(const Endpoint& endpoint, json hello, LiveFeed* feed, const Limit
   hello["type"] = "hello";
   s.with_links = hello.value("links", false);
   s.with_images = hello.value("images", false);
+  s.with_learner = hello.value("learner", true);
   if (hello.contains("scene") && hello["scene"].contains("bins_per_camera")) {
     s.bins_per_camera = hello["scene"]["bins_per_camera"];
   }

@@ -1,4 +1,5 @@
-// host/view without a browser: the --view address, the feed's sampling and controls, the node map, replays.
+// The view without a browser: the --view address, the store and the feed's sampling and controls, the Foxglove
+// channels, the node map, replays.
 #include <gtest/gtest.h>
 
 #include <boost/asio/connect.hpp>
@@ -15,8 +16,9 @@
 #include "sim/world/scenario.hpp"
 #include "experiment/observer.hpp"
 #include "view/feed.hpp"
-#include "view/replay.hpp"
+#include "view/foxglove.hpp"
 #include "view/node_map.hpp"
+#include "view/replay.hpp"
 #include "view/scene.hpp"
 #include "view/server.hpp"
 
@@ -257,6 +259,52 @@ TEST(ViewServer, RestartSendsEveryPageTheNewHello) {
   EXPECT_EQ(second["type"], "hello");
   EXPECT_EQ(second["command"], "second stage");
   ws.close(beast::websocket::close_code::normal);
+}
+
+// What wmaze-sim does: a store of its own, filled with no experiment or learner behind it.
+TEST(ViewStore, PublishesOnlyWhileWatchedAndKeepsItsOwnPose) {
+  Store store(1.0, -2.0);
+  EXPECT_FALSE(store.watched());
+  store.add_viewer(1);
+  ASSERT_TRUE(store.watched());
+  EXPECT_TRUE(store.try_publish([](LiveSample& s) {
+    s.pose = {0.5, 0.25, 1.5};
+    s.clock_ms = 1234;
+  }));
+  LiveSample s;
+  ASSERT_TRUE(store.copy_sample_if_newer(0, s));
+  EXPECT_EQ(s.version, 1U);
+  EXPECT_DOUBLE_EQ(s.pose.heading_rad, 1.5);
+  EXPECT_EQ(s.clock_ms, 1234);
+  EXPECT_DOUBLE_EQ(s.platform_x_m, 1.0);  // the platform given at the start, until a publisher changes it
+  EXPECT_GT(s.published_unix_ms, 0);
+  EXPECT_FALSE(store.copy_sample_if_newer(s.version, s));
+  LinkCounters links;
+  links.frames = 7;
+  store.set_links(links);
+  ASSERT_TRUE(store.links().has_value());
+  EXPECT_EQ(store.links()->frames, 7);
+  store.add_recent_trail({{0.0F, 0.0F}, {1.0F, 1.0F}});
+  std::vector<std::vector<TrailPoint>> trails;
+  EXPECT_EQ(store.copy_recent_trails(0, trails), 1U);
+  ASSERT_EQ(trails.size(), 1U);
+  EXPECT_EQ(trails[0].size(), 2U);
+  store.add_viewer(-1);
+  EXPECT_FALSE(store.watched());
+}
+
+TEST(ViewFoxglove, AStreamWithoutALearnerAdvertisesNoLearnerChannels) {
+  const auto topics = [](const nlohmann::json& advertise) {
+    std::vector<std::string> t;
+    for (const auto& c : advertise["channels"]) t.push_back(c["topic"]);
+    return t;
+  };
+  const std::vector<std::string> all = topics(foxglove::advertise(true));
+  EXPECT_EQ(all.size(), 6U);
+  const std::vector<std::string> sim = topics(foxglove::advertise(true, false, false));
+  EXPECT_EQ(sim, (std::vector<std::string>{"/wmaze/robot_pose", "/wmaze/scene", "/wmaze/links"}));
+  EXPECT_FALSE(foxglove::known_channel(static_cast<std::uint32_t>(foxglove::Channel::som), true, false, false));
+  EXPECT_TRUE(foxglove::known_channel(static_cast<std::uint32_t>(foxglove::Channel::links), true, false, false));
 }
 
 world::Scenario sim_scenario() {

@@ -45,8 +45,9 @@ struct ServerStats {
 
 class Server {
  public:
-  // hello: the part every page gets first (scene, SOM map, mode; a replay's episodes and paths). feed: the live
-  // run, or nullptr for a replay. Throws std::runtime_error when the address cannot be used.
+  // hello: the part every page gets first (scene, SOM map, mode; a replay's episodes and paths). feed: the store
+  // the run publishes into (host/view's LiveFeed, wmaze-sim's), or nullptr for a replay. Throws std::runtime_error
+  // when the address cannot be used.
   Server(const Endpoint& endpoint, nlohmann::json hello, Store* feed, const Limits& limits = {});
   ~Server();
   Server(const Server&) = delete;

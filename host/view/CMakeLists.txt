@@ -7,6 +7,6 @@ add_library(wmaze::view ALIAS wmaze_view)
 target_include_directories(wmaze_view PUBLIC ${PROJECT_SOURCE_DIR}/host ${PROJECT_SOURCE_DIR} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(wmaze_view
   PUBLIC wmaze_view_server wmaze_experiment wmaze_learn wmaze_world wmaze::cli nlohmann_json::nlohmann_json
-         Threads::Threads ${OpenCV_LIBS}
+         Threads::Threads opencv_core
   PRIVATE wmaze::files)
 wmaze_warnings(wmaze_view)

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -157,6 +158,65 @@ TEST(Program, reproduce_and_render_print_their_results_as_json) {
     EXPECT_TRUE(c.at("panels").is_array());
   }
   EXPECT_FALSE(g.at("perceptual_vector").empty());
+  fs::remove_all(dir);
+}
+
+// vision --camera: one result per frame set, printed as a line or gathered into one JSON document; the same seed
+// gives the same vectors in both.
+TEST(Program, vision_from_cameras_prints_the_same_frames_as_text_and_as_json) {
+  const std::string args = "vision --camera sim:local --camera sim:local --frames 3 --seed 7 --no-overlay --quiet";
+  const Ran j = wmaze::test::run_command(std::string(WMAZE_PROGRAM) + " " + args + " --json 2>/dev/null");
+  ASSERT_EQ(j.code, 0) << j.output;
+  const nlohmann::json doc = nlohmann::json::parse(j.output);
+  ASSERT_EQ(doc.at("frames").size(), 3u);
+  EXPECT_TRUE(doc.at("ended").is_null());
+  EXPECT_FALSE(doc.at("stopped").get<bool>());
+  const Ran t = wmaze::test::run_command(std::string(WMAZE_PROGRAM) + " " + args + " 2>/dev/null");
+  ASSERT_EQ(t.code, 0) << t.output;
+  std::istringstream lines(t.output);
+  std::string line;
+  std::size_t f = 0;
+  while (std::getline(lines, line)) {
+    const auto at = line.find("vector: ");
+    if (at == std::string::npos) continue;
+    ASSERT_LT(f, doc.at("frames").size()) << t.output;
+    const nlohmann::json& frame = doc.at("frames")[f];
+    EXPECT_EQ(frame.at("frame").get<std::size_t>(), f);
+    ASSERT_EQ(frame.at("cameras").size(), 2u);
+    for (const auto& cam : frame.at("cameras")) EXPECT_FALSE(cam.at("panels").empty());
+    std::istringstream numbers(line.substr(at + 8));
+    std::vector<float> printed;
+    for (float x; numbers >> x;) printed.push_back(x);
+    EXPECT_EQ(printed, frame.at("perceptual_vector").get<std::vector<float>>()) << line;
+    ++f;
+  }
+  EXPECT_EQ(f, 3u) << t.output;
+}
+
+// The programs start without OpenCV's image and video codecs (and the ~230 libraries they bring); the first
+// image read or written opens the plugin beside bin/, and a program copied without it says which file is missing.
+TEST(Program, starts_without_the_image_codecs_and_opens_their_plugin_for_an_image) {
+  for (const std::string program : {WMAZE_PROGRAM, WMAZE_SIM_PROGRAM}) {
+    const Ran ldd = wmaze::test::run_command("ldd " + program + " 2>&1");
+    ASSERT_EQ(ldd.code, 0) << ldd.output;
+    for (const char* lib : {"libopencv_imgcodecs", "libopencv_videoio", "libgdal", "libavcodec", "libgstreamer"}) {
+      EXPECT_EQ(ldd.output.find(lib), std::string::npos) << program << " links " << lib;
+    }
+  }
+  const fs::path dir = scratch("codecs");
+  ASSERT_EQ(run("render --pose 2,2,0 --quiet --out " + (dir / "ren").string()).code, 0);
+  const Ran found = run("vision --no-overlay " + (dir / "ren" / "cam0.png").string());
+  ASSERT_EQ(found.code, 0) << found.output;
+  EXPECT_NE(found.output.find("panel(s)"), std::string::npos) << found.output;
+  // The same program without lib/wmaze/ beside its bin/.
+  fs::create_directories(dir / "alone" / "bin");
+  fs::copy_file(WMAZE_PROGRAM, dir / "alone" / "bin" / "wmaze");
+  const std::string alone = (dir / "alone" / "bin" / "wmaze").string();
+  EXPECT_EQ(wmaze::test::run_command(alone + " --version").code, 0);
+  const Ran missing = wmaze::test::run_command(alone + " vision --no-overlay " + (dir / "ren" / "cam0.png").string() + " 2>&1");
+  EXPECT_EQ(missing.code, 1) << missing.output;
+  EXPECT_NE(missing.output.find((dir / "alone" / "lib" / "wmaze" / "libwmaze_codecs.so").string()), std::string::npos)
+      << missing.output;
   fs::remove_all(dir);
 }
 

@@ -23,7 +23,7 @@ add_library(wmaze::view_server ALIAS wmaze_view_server)
 target_include_directories(wmaze_view_server PUBLIC ${PROJECT_SOURCE_DIR}/tools PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(wmaze_view_server
   PUBLIC wmaze_world wmaze::cli nlohmann_json::nlohmann_json Threads::Threads
-         ${OpenCV_LIBS}  # camera images: cv::Mat in the store, JPEG-encoded by the server (cv::imencode)
+         opencv_core wmaze::codecs  # camera images: cv::Mat in the store, JPEG-encoded by the server (the plugin)
   PRIVATE Boost::headers)
 # Beast and Asio as Boost packages them, inside this library only (the rest of wmaze uses standalone Asio).
 target_compile_definitions(wmaze_view_server PRIVATE BOOST_ASIO_NO_DEPRECATED BOOST_BEAST_USE_STD_STRING_VIEW)

@@ -4,6 +4,7 @@
 // simulator, and writes the store only when its lock is free (a sample skipped otherwise).
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <string>

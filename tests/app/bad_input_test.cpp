@@ -283,6 +283,9 @@ TEST(BadInput, wmaze_sim_refuses_fault_rates_outside_0_to_1_and_bad_numbers) {
            {"--seed -1", "--seed: \"-1\" is negative"},
            {"--speed inf", "--speed inf: want 1, a factor N > 0, or max"},
            {"--tcp 70000", "--tcp: must be in [1, 65535], got 70000"},
+           {"--view 70000", "--view: port: must be in [0, 65535], got 70000"},
+           // An address this machine does not have: refused before any pty is made.
+           {"--view 192.0.2.1:0", "--view 192.0.2.1:0: cannot listen there"},
        }) {
     const Ran r = run(WMAZE_SIM_PROGRAM, c.args + link);
     EXPECT_EQ(r.code, 2) << c.args << ": " << r.output;

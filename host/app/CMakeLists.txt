@@ -36,10 +36,9 @@ target_compile_definitions(wmaze PRIVATE WMAZE_HAS_VISION)
 
 # wmaze-mpi: train, sweep and reproduce with the trials handed out to MPI ranks (Open MPI from Debian's packages);
 # plain wmaze does not link MPI.
-find_package(MPI COMPONENTS C QUIET)
-if(MPI_C_FOUND AND TARGET wmaze_app)
+if(TARGET wmaze_run_mpi AND TARGET wmaze_app)
   add_executable(wmaze-mpi mpi_main.cpp)
-  target_link_libraries(wmaze-mpi PRIVATE wmaze_app MPI::MPI_C)
+  target_link_libraries(wmaze-mpi PRIVATE wmaze_app wmaze_run_mpi MPI::MPI_C)
   target_compile_definitions(wmaze-mpi PRIVATE OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)  # the C API only
   wmaze_warnings(wmaze-mpi)
   if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")

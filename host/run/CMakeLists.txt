@@ -25,4 +25,11 @@ if(TARGET wmaze_experiment AND TARGET wmaze_world AND TARGET wmaze_learn AND TAR
   if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
     target_compile_options(wmaze_run PRIVATE -Wno-restrict)
   endif()
+  # wmaze-mpi's ranks (Open MPI from Debian's packages); nothing else links MPI.
+  if(MPI_C_FOUND)
+    add_library(wmaze_run_mpi STATIC mpi_executor.cpp)
+    target_link_libraries(wmaze_run_mpi PUBLIC wmaze_run PRIVATE MPI::MPI_C)
+    target_compile_definitions(wmaze_run_mpi PRIVATE OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)  # the C API only
+    wmaze_warnings(wmaze_run_mpi)
+  endif()
 endif()

@@ -11,6 +11,7 @@ find_package(fmt REQUIRED)
 find_package(ZLIB REQUIRED)  # the journal's CRC-32
 find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
+find_package(MPI COMPONENTS C QUIET)  # wmaze-mpi only (libopenmpi-dev); without it there is no wmaze-mpi
 pkg_check_modules(tomlplusplus REQUIRED IMPORTED_TARGET tomlplusplus)
 pkg_check_modules(libusb REQUIRED IMPORTED_TARGET libusb-1.0)
 pkg_check_modules(libdc1394 REQUIRED IMPORTED_TARGET libdc1394-2)

@@ -1,9 +1,10 @@
 // wmaze render: the scenario's cameras as rendered images from one pose, with their ground truth and lens files.
 #include <filesystem>
 #include <fstream>
-#include <iostream>
+#include <cstdio>
 #include <memory>
 
+#include "cli/output.hpp"
 #include "codecs/codecs.hpp"
 #include "sim/world/blob_finder.hpp"
 #include "sim/world/render.hpp"
@@ -79,15 +80,15 @@ int run_render(const RenderOptions& o) {
   if (o.json) {
     nlohmann::json out = truth;
     out["folder"] = dir.string();
-    std::cout << out.dump(2) << '\n';
+    cli::print_json(out);
     return 0;
   }
   for (const nlohmann::json& c : truth["cameras"]) {
-    std::cout << (dir / c["image"].get<std::string>()).string() << ": " << c["size"][0] << " x " << c["size"][1] << ", "
-              << c["panels"].size() << " panels visible, exposure " << c["lighting"]["exposure"].get<double>() << ", "
-              << c["lighting"]["colour_temperature_k"].get<double>() << " K\n";
+    std::printf("%s: %s x %s, %zu panels visible, exposure %g, %g K\n", (dir / c["image"].get<std::string>()).string().c_str(),
+                c["size"][0].dump().c_str(), c["size"][1].dump().c_str(), c["panels"].size(),
+                c["lighting"]["exposure"].get<double>(), c["lighting"]["colour_temperature_k"].get<double>());
   }
-  std::cout << (dir / "truth.json").string() << ": ground truth (distorted and undistorted boxes, perceptual vector)\n";
+  std::printf("%s: ground truth (distorted and undistorted boxes, perceptual vector)\n", (dir / "truth.json").string().c_str());
   return 0;
 }
 }  // namespace

@@ -1,5 +1,5 @@
 // `wmaze run` (real or emulated devices on serial ports) and `wmaze sim-run` (start wmaze-sim, run, stop it).
-#include <iostream>
+#include <cstdio>
 #include <memory>
 
 #include "run/device_run.hpp"
@@ -38,11 +38,11 @@ int run_devices(const RunArgs& a, const std::string& label) {
   const LoadedScenario scenario = load_named_scenario(a.run.scenario);
   const std::filesystem::path folder = run_folder(a.out, label);
   if (!a.json) {
-    std::cout << "wmaze " << label << ": scenario " << scenario.scenario.name << ", seed " << a.run.seed << ", "
-              << a.run.trials << (a.run.trials == 1 ? " trial" : " trials") << " of " << a.run.training
-              << " training + " << a.run.evaluation << " evaluation episodes on pioneer " << a.devices.pioneer
-              << ", ir " << a.devices.ir << ", camera " << a.devices.camera << '\n'
-              << std::flush;
+    std::printf("wmaze %s: scenario %s, seed %llu, %d %s of %d training + %d evaluation episodes on pioneer %s, ir %s, camera %s\n",
+                label.c_str(), scenario.scenario.name.c_str(), static_cast<unsigned long long>(a.run.seed), a.run.trials,
+                a.run.trials == 1 ? "trial" : "trials", a.run.training, a.run.evaluation, a.devices.pioneer.c_str(),
+                a.devices.ir.c_str(), a.devices.camera.c_str());
+    std::fflush(stdout);
   }
   const Prepared p = prepare(a.run, scenario);
   std::unique_ptr<view::LiveView> live = start_live_view(a.view, a.run, p, label, true);
@@ -64,11 +64,11 @@ int run_devices(const RunArgs& a, const std::string& label) {
   const auto failed = [&](const std::exception& e, int code = 1) {
     bar.finish();
     if (live) live->finish();
-    std::cerr << "wmaze " << label << ": " << e.what() << '\n';
+    std::fprintf(stderr, "wmaze %s: %s\n", label.c_str(), e.what());
     if (finished.fault.empty()) return code;
     experiment::write_run_folder(folder, finished.run.config, finished.run.result, extra(finished), device_summary(finished));
-    std::cerr << "wmaze " << label << ": the run is not valid; " << finished.run.result.episodes.size()
-              << " finished episodes in " << folder.string() << " (summary.json: status partial)\n";
+    std::fprintf(stderr, "wmaze %s: the run is not valid; %zu finished episodes in %s (summary.json: status partial)\n",
+                 label.c_str(), finished.run.result.episodes.size(), folder.string().c_str());
     return 1;
   };
   try {
@@ -91,17 +91,17 @@ int run_devices(const RunArgs& a, const std::string& label) {
     return failed(e);
   } catch (const VisionInputError& e) {
     bar.finish();
-    std::cerr << "wmaze " << label << ": " << e.what() << '\n';
+    std::fprintf(stderr, "wmaze %s: %s\n", label.c_str(), e.what());
     return 2;
   } catch (const vision::VisionConfigError& e) {
     bar.finish();
-    std::cerr << "wmaze " << label << ": " << e.what() << '\n';
+    std::fprintf(stderr, "wmaze %s: %s\n", label.c_str(), e.what());
     return 2;
   }
   bar.finish();
   if (live) live->finish();
   experiment::write_run_folder(folder, r.run.config, r.run.result, extra(r), device_summary(r));
-  print_device_run(a.run, p, r, a.json, folder.string(), std::cout);
+  print_device_run(a.run, p, r, a.json, folder.string());
   return 0;
 }
 
@@ -117,7 +117,7 @@ int sim_run(RunArgs a) {
   a.devices.ir = sim.ir();
   a.devices.camera = sim.camera();
   const int rc = run_devices(a, "sim-run");
-  if (!a.json) std::cout << "  simulator: " << sim.control("stat") << '\n';
+  if (!a.json) std::printf("  simulator: %s\n", sim.control("stat").c_str());
   sim.stop();
   return rc;
 }

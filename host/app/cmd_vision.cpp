@@ -1,10 +1,11 @@
 // wmaze vision: panels in camera images (table or JSON, overlay PNGs); `vision calibrate` from chessboards.
 #include <filesystem>
-#include <iomanip>
-#include <iostream>
+#include <cinttypes>
+#include <cstdio>
 #include <sstream>
 
 #include "cli/number_options.hpp"
+#include "cli/output.hpp"
 #include "io/dc1394_camera.hpp"
 #include "io/image_file.hpp"
 #include "io/stop_signal.hpp"
@@ -34,15 +35,19 @@ struct CalibrateOptions {
 };
 
 std::string fixed(double v, int digits = 1) {
-  std::ostringstream s;
-  s << std::fixed << std::setprecision(digits) << v;
-  return s.str();
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+  return buf;
 }
 
 std::string vector_text(const Eigen::VectorXf& v) {
-  std::ostringstream s;
-  for (Eigen::Index i = 0; i < v.size(); ++i) s << (i ? " " : "") << v[i];
-  return s.str();
+  std::string text;
+  char buf[32];
+  for (Eigen::Index i = 0; i < v.size(); ++i) {
+    std::snprintf(buf, sizeof buf, "%s%g", i ? " " : "", static_cast<double>(v[i]));
+    text += buf;
+  }
+  return text;
 }
 
 std::vector<float> floats(const Eigen::VectorXf& v) { return {v.data(), v.data() + v.size()}; }
@@ -63,9 +68,9 @@ nlohmann::json frame_set_json(const FrameSetResult& set) {
 }
 
 void print_frame_set(const FrameSetResult& set) {
-  std::cout << "frame " << set.frame << ':';
-  for (std::size_t i = 0; i < set.panels.size(); ++i) std::cout << "  cam" << i << ' ' << set.panels[i].size() << " panel(s)";
-  std::cout << "\n   vector: " << vector_text(set.vector) << '\n';
+  std::printf("frame %d:", set.frame);
+  for (std::size_t i = 0; i < set.panels.size(); ++i) std::printf("  cam%zu %zu panel(s)", i, set.panels[i].size());
+  std::printf("\n   vector: %s\n", vector_text(set.vector).c_str());
 }
 
 // Frames from --camera sources: one line per frame set with the panels per camera and the perceptual vector, as
@@ -86,7 +91,7 @@ int run_cameras(const VisionOptions& o) {
     bar.update(f, r.frames);
     const std::optional<FrameSetResult> set = next_frame_set(r, rig, f, ended);
     if (!set) {
-      if (!o.json) std::cout << ended << ": no more frames after " << f << '\n';
+      if (!o.json) std::printf("%s: no more frames after %d\n", ended.c_str(), f);
     } else if (o.json) {
       frames.push_back(frame_set_json(*set));
     } else {
@@ -98,19 +103,19 @@ int run_cameras(const VisionOptions& o) {
   if (o.json) {
     nlohmann::json j{{"frames", frames}, {"stopped", stop.requested()}};
     j["ended"] = ended.empty() ? nlohmann::json(nullptr) : nlohmann::json(ended);
-    std::cout << j.dump(2) << '\n';
+    cli::print_json(j);
   } else if (stop.requested()) {
-    std::cout << "stopped (Ctrl-C); cameras released\n";
+    std::printf("stopped (Ctrl-C); cameras released\n");
   }
   return 0;
 }
 
 int run_list_cameras() {
   const auto cams = io::list_dc1394_cameras();
-  if (cams.empty()) std::cout << "no FireWire camera on the bus\n";
+  if (cams.empty()) std::printf("no FireWire camera on the bus\n");
   for (std::size_t i = 0; i < cams.size(); ++i) {
-    std::cout << i << "  guid " << std::hex << cams[i].guid << std::dec << "  unit " << cams[i].unit << "  " << cams[i].vendor << ' '
-              << cams[i].model << "   (--camera dc1394:" << std::hex << cams[i].guid << std::dec << ")\n";
+    std::printf("%zu  guid %" PRIx64 "  unit %d  %s %s   (--camera dc1394:%" PRIx64 ")\n", i, cams[i].guid, cams[i].unit,
+                cams[i].vendor.c_str(), cams[i].model.c_str(), cams[i].guid);
   }
   return 0;
 }
@@ -127,51 +132,50 @@ nlohmann::json vision_json(const VisionResult& v) {
 }
 
 std::string panel_row(const vision::PanelDetection& d) {
-  std::ostringstream s;
-  s << "   " << std::left << std::setw(7) << vision::colour_name(d.colour) << std::right << std::setw(6) << d.left_px
-    << std::setw(6) << d.right_px << std::setw(5) << d.top_px << std::setw(7) << d.height_px;
-  return s.str();
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "   %-7s%6d%6d%5d%7d", std::string(vision::colour_name(d.colour)).c_str(), d.left_px, d.right_px, d.top_px,
+                d.height_px);
+  return buf;
 }
 
 // One image's table: each truth panel with the detection it matched, then the detections the truth does not have.
 void print_image(const ImageResult& r) {
   const ImageInput& in = *r.input;
-  std::cout << in.path << " (" << in.frame.cols << " x " << in.frame.rows << ", calibration " << in.calibration_name
-            << "): " << r.found.size() << " panel(s)\n";
-  std::cout << "   colour   left right  top height";
-  if (!r.reference.empty()) std::cout << " | truth: left  right   top height  error";
-  std::cout << '\n';
+  std::printf("%s (%d x %d, calibration %s): %zu panel(s)\n", in.path.c_str(), in.frame.cols, in.frame.rows,
+              in.calibration_name.c_str(), r.found.size());
+  std::printf("   colour   left right  top height%s\n", r.reference.empty() ? "" : " | truth: left  right   top height  error");
   std::vector<bool> matched(r.found.size(), false);
   for (std::size_t k = 0; k < r.reference.size(); ++k) {
     const vision::ReferencePanel& ref = r.reference[k];
     const int d = r.match[k];
     if (d >= 0) {
       matched[static_cast<std::size_t>(d)] = true;
-      std::cout << panel_row(r.found[static_cast<std::size_t>(d)]);
+      std::printf("%s", panel_row(r.found[static_cast<std::size_t>(d)]).c_str());
     } else {
-      std::cout << "   " << std::left << std::setw(7) << vision::colour_name(ref.colour) << std::right << std::setw(24) << "(missed)";
+      std::printf("   %-7s%24s", std::string(vision::colour_name(ref.colour)).c_str(), "(missed)");
     }
     const double h = ref.bottom_px - ref.top_px;
-    std::cout << " | " << std::setw(12) << fixed(ref.left_px) << std::setw(7) << fixed(ref.right_px) << std::setw(6)
-              << fixed(ref.top_px, 0) << std::setw(7) << fixed(h, 0);
-    if (d >= 0) std::cout << std::setw(7) << std::showpos << r.found[static_cast<std::size_t>(d)].height_px - h << std::noshowpos;
-    std::cout << '\n';
+    std::printf(" | %12s%7s%6s%7s", fixed(ref.left_px).c_str(), fixed(ref.right_px).c_str(), fixed(ref.top_px, 0).c_str(),
+                fixed(h, 0).c_str());
+    if (d >= 0) std::printf("%+7g", r.found[static_cast<std::size_t>(d)].height_px - h);
+    std::printf("\n");
   }
   for (std::size_t d = 0; d < r.found.size(); ++d) {
     if (matched[d]) continue;
-    std::cout << panel_row(r.found[d]) << (r.reference.empty() ? "" : " | (no such panel in the truth)") << '\n';
+    std::printf("%s%s\n", panel_row(r.found[d]).c_str(), r.reference.empty() ? "" : " | (no such panel in the truth)");
   }
-  std::cout << "   vector: " << vector_text(r.vector) << '\n';
-  if (!r.overlay.empty()) std::cout << "   overlay: " << r.overlay << '\n';
+  std::printf("   vector: %s\n", vector_text(r.vector).c_str());
+  if (!r.overlay.empty()) std::printf("   overlay: %s\n", r.overlay.c_str());
 }
 
 void print_vision(const VisionResult& v) {
   for (const ImageResult& r : v.images) print_image(r);
   if (v.images.size() <= 1) return;
-  std::cout << "perceptual vector (" << v.combined.size() << "-D, cameras in the order given):\n   " << vector_text(v.combined) << '\n';
+  std::printf("perceptual vector (%td-D, cameras in the order given):\n   %s\n", static_cast<std::ptrdiff_t>(v.combined.size()),
+              vector_text(v.combined).c_str());
   if (v.truth_vector) {
-    std::cout << "ground truth (blob finder, no noise):\n   " << vector_text(*v.truth_vector) << '\n';
-    std::cout << "largest bin difference: " << (v.combined - *v.truth_vector).cwiseAbs().maxCoeff() << " px\n";
+    std::printf("ground truth (blob finder, no noise):\n   %s\n", vector_text(*v.truth_vector).c_str());
+    std::printf("largest bin difference: %g px\n", static_cast<double>((v.combined - *v.truth_vector).cwiseAbs().maxCoeff()));
   }
 }
 
@@ -188,7 +192,7 @@ int run_vision(const VisionOptions& opts) {
   const std::vector<ImageInput> inputs = read_inputs(o);  // bad input stops the run before any output is written
   const VisionResult result = analyse(o, config, inputs, truth);
   if (opts.json) {
-    std::cout << vision_json(result).dump(2) << '\n';
+    cli::print_json(vision_json(result));
   } else {
     print_vision(result);
   }
@@ -207,15 +211,16 @@ int run_calibrate(const CalibrateOptions& o) {
   std::vector<cv::Mat> images;
   for (const std::string& p : o.images) images.push_back(io::read_image(p));
   const vision::CalibrationRun r = vision::calibrate_from_chessboards(images, {cols, rows, o.square_mm / 1000.0});
-  for (int i : r.rejected) std::cout << o.images[static_cast<std::size_t>(i)] << ": no chessboard found, not used\n";
+  for (int i : r.rejected) std::printf("%s: no chessboard found, not used\n", o.images[static_cast<std::size_t>(i)].c_str());
   vision::save_calibration(o.out, r.calibration);
   const auto& k = r.calibration.camera_matrix;
   const auto& d = r.calibration.distortion;
-  std::cout << "calibrated from " << r.used.size() << " image(s): rms reprojection error " << fixed(r.calibration.rms_px, 3) << " px\n"
-            << "   fx " << fixed(k(0, 0), 2) << "  fy " << fixed(k(1, 1), 2) << "  cx " << fixed(k(0, 2), 2) << "  cy " << fixed(k(1, 2), 2) << '\n'
-            << "   k1 " << fixed(d[0], 4) << "  k2 " << fixed(d[1], 4) << "  p1 " << fixed(d[2], 5) << "  p2 " << fixed(d[3], 5)
-            << "  k3 " << fixed(d[4], 4) << '\n'
-            << "wrote " << o.out << '\n';
+  std::printf("calibrated from %zu image(s): rms reprojection error %s px\n", r.used.size(), fixed(r.calibration.rms_px, 3).c_str());
+  std::printf("   fx %s  fy %s  cx %s  cy %s\n", fixed(k(0, 0), 2).c_str(), fixed(k(1, 1), 2).c_str(), fixed(k(0, 2), 2).c_str(),
+              fixed(k(1, 2), 2).c_str());
+  std::printf("   k1 %s  k2 %s  p1 %s  p2 %s  k3 %s\n", fixed(d[0], 4).c_str(), fixed(d[1], 4).c_str(), fixed(d[2], 5).c_str(),
+              fixed(d[3], 5).c_str(), fixed(d[4], 4).c_str());
+  std::printf("wrote %s\n", o.out.c_str());
   return 0;
 }
 

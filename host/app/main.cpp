@@ -1,7 +1,7 @@
 // wmaze: the host controller's command line; each subcommand lives in its own file.
 #include <CLI/CLI.hpp>
 #include <functional>
-#include <iostream>
+#include <cstdio>
 #include <stdexcept>
 
 #include "cli/number_options.hpp"
@@ -56,28 +56,28 @@ int main(int argc, char** argv) {
   if (const auto code = wmaze::cli::parse_or_exit(app, argc, argv)) return *code;
   wmaze::app::ProgressBar::set_quiet(quiet);
   if (!run) {
-    std::cout << app.help();
+    std::fputs(app.help().c_str(), stdout);
     return 0;
   }
 #ifdef WMAZE_HAS_EXPERIMENT
   try {
     return run();
   } catch (const wmaze::world::ScenarioError& e) {
-    std::cerr << "wmaze: " << e.what() << '\n';
+    std::fprintf(stderr, "wmaze: %s\n", e.what());
     return 2;
   } catch (const wmaze::app::UsageError& e) {
-    std::cerr << "wmaze: " << e.what() << '\n';
+    std::fprintf(stderr, "wmaze: %s\n", e.what());
     return 2;
   }
 #ifdef WMAZE_HAS_DEVICES
   catch (const wmaze::robot::LinkError& e) {
-    std::cerr << "wmaze: " << e.what() << '\n';
+    std::fprintf(stderr, "wmaze: %s\n", e.what());
     return 1;
   } catch (const wmaze::io::IoError& e) {
-    std::cerr << "wmaze: " << e.what() << '\n';
+    std::fprintf(stderr, "wmaze: %s\n", e.what());
     return 2;  // a device that cannot be opened or configured
   } catch (const std::runtime_error& e) {
-    std::cerr << "wmaze: " << e.what() << '\n';
+    std::fprintf(stderr, "wmaze: %s\n", e.what());
     return 1;
   }
 #endif

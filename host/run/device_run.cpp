@@ -5,11 +5,11 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <iostream>
 #include <optional>
 
 #include "run/camera_perception.hpp"
 #include "cli/number_options.hpp"
+#include "cli/output.hpp"
 #include "io/dc1394_camera.hpp"
 #include "io/file_camera.hpp"
 #include "io/serial_port.hpp"
@@ -351,7 +351,7 @@ nlohmann::json device_summary(const DeviceRunResult& r) {
 }
 
 void print_device_run(const RunOptions& o, const Prepared& p, const DeviceRunResult& r, bool json,
-                      const std::string& folder, std::ostream& out) {
+                      const std::string& folder) {
   const double rtf = r.wall_s > 0 ? r.robot_s / r.wall_s : 0.0;
   if (json) {
     nlohmann::json j = {{"scenario", p.scenario.scenario.name},
@@ -376,15 +376,15 @@ void print_device_run(const RunOptions& o, const Prepared& p, const DeviceRunRes
     if (r.run.untrained) j["untrained"] = experiment::to_json(*r.run.untrained);
     if (r.run.training) j["training"] = experiment::to_json(*r.run.training);
     if (r.run.evaluation) j["evaluation"] = experiment::to_json(*r.run.evaluation);
-    out << j.dump(2) << '\n';
+    cli::print_json(j);
     return;
   }
   char line[256];
-  out << "  pioneer " << r.pioneer_identity << ", ir " << r.ir_identity << '\n';
+  std::printf("  pioneer %s, ir %s\n", r.pioneer_identity.c_str(), r.ir_identity.c_str());
   std::snprintf(line, sizeof line, "  %llu steps, %llu avoidances in %.0f s robot time, %.1f s wall: %.0fx real time\n",
                 static_cast<unsigned long long>(r.steps), static_cast<unsigned long long>(r.avoidances), r.robot_s,
                 r.wall_s, rtf);
-  out << line;
+  std::fputs(line, stdout);
   std::snprintf(line, sizeof line,
                 "  links: pioneer %llu frames, %llu bytes rejected (%llu bad checksums); ir %llu frames, %llu bytes "
                 "rejected; %llu reconnects; %llu platform detections recovered from IRSTATUS\n",
@@ -392,34 +392,34 @@ void print_device_run(const RunOptions& o, const Prepared& p, const DeviceRunRes
                 static_cast<unsigned long long>(r.pioneer.bad_checksums), static_cast<unsigned long long>(r.ir.frames),
                 static_cast<unsigned long long>(r.ir.rejected_bytes), static_cast<unsigned long long>(r.reconnects),
                 static_cast<unsigned long long>(r.ir_recovered));
-  out << line;
+  std::fputs(line, stdout);
   std::snprintf(line, sizeof line, "  commands sent again until the robot showed them: pioneer %llu, ir %llu; episodes redone: %zu\n",
                 static_cast<unsigned long long>(retries(r.pioneer)), static_cast<unsigned long long>(retries(r.ir)),
                 r.run.result.redos.size());
-  out << line;
+  std::fputs(line, stdout);
   for (const experiment::EpisodeRedo& e : r.run.result.redos) {
-    out << "    redone: " << experiment::to_string(e.phase) << " episode " << e.episode << " of trial " << e.trial << ": "
-        << e.reason << '\n';
+    std::printf("    redone: %s episode %d of trial %d: %s\n", std::string(experiment::to_string(e.phase)).c_str(), e.episode,
+                e.trial, e.reason.c_str());
   }
-  out << "  camera: " << r.perception << ", " << r.camera_frames << " perceptions\n";
+  std::printf("  camera: %s, %llu perceptions\n", r.perception.c_str(), static_cast<unsigned long long>(r.camera_frames));
   if (r.fixes > 0) {
     std::snprintf(line, sizeof line, "  position fixes (wall): %llu, %.1f s robot time each on average\n",
                   static_cast<unsigned long long>(r.fixes), r.fix_robot_s / static_cast<double>(r.fixes));
-    out << line;
+    std::fputs(line, stdout);
   }
   std::snprintf(line, sizeof line, "\n  evaluation (%d episodes%s)   moves, mean [95%% CI]   not found   trials solving all\n",
                 o.evaluation, o.trials > 1 ? " per trial" : "");
-  out << line;
+  std::fputs(line, stdout);
   auto row = [&](const char* label, const experiment::PhaseSummary& ps) {
     std::snprintf(line, sizeof line, "  %-30s %-22s %-11s %.0f%%\n", label, moves_with_ci(ps).c_str(),
                   not_found(ps).c_str(), 100.0 * ps.solved_all_share);
-    out << line;
+    std::fputs(line, stdout);
   };
   if (r.run.untrained) row("before training (untrained)", *r.run.untrained);
   if (r.run.evaluation) row("after training", *r.run.evaluation);
   std::snprintf(line, sizeof line, "  %-30s %s\n", "geometric floor", floor_text(p.scenario.scenario).c_str());
-  out << line;
-  out << "\n  run folder: " << folder << '\n';
+  std::fputs(line, stdout);
+  std::printf("\n  run folder: %s\n", folder.c_str());
 }
 
 }  // namespace wmaze::app

@@ -66,8 +66,8 @@ using LinkSink = std::function<void(const view::LinkCounters&)>;
 // summary.json's part of a device run: status (complete / partial), the fault, link counters, redone episodes.
 [[nodiscard]] nlohmann::json device_summary(const DeviceRunResult& r);
 
-// Prints the summary (as `wmaze train` does, plus robot time, real-time factor and link counters) or JSON.
+// Prints the summary (as `wmaze train` does, plus robot time, real-time factor and link counters) or JSON, on stdout.
 void print_device_run(const RunOptions& o, const Prepared& p, const DeviceRunResult& r, bool json,
-                      const std::string& folder, std::ostream& out);
+                      const std::string& folder);
 
 }  // namespace wmaze::app

@@ -34,7 +34,7 @@ void dashed_rect(cv::Mat& img, cv::Point a, cv::Point b, const cv::Scalar& colou
 cv::Mat draw_overlay(const PanelPipeline& pipeline, const cv::Mat& frame, const std::vector<PanelDetection>& panels,
                      const std::vector<ReferencePanel>& reference) {
   const cv::Mat undistorted = pipeline.undistort_full(frame);
-  const cv::Mat& labels = pipeline.labels();
+  const cv::Mat labels = pipeline.top_half_labels(frame);
   cv::Mat out(undistorted.rows + labels.rows, undistorted.cols, CV_8UC3, cv::Scalar(0, 0, 0));
   cv::Mat top = out.rowRange(0, undistorted.rows);
   undistorted.copyTo(top);

@@ -19,7 +19,7 @@ struct ReferencePanel {
 
 // Top: the undistorted frame, the horizon, each panel's box (its colour; top edge found, bottom from the
 // geometry) with its height; reference boxes dashed in white. Bottom: the labels of the top half in the
-// panel colours (black: no colour). Call right after pipeline.detect(frame).
+// panel colours (black: no colour).
 [[nodiscard]] cv::Mat draw_overlay(const PanelPipeline& pipeline, const cv::Mat& frame,
                                    const std::vector<PanelDetection>& panels,
                                    const std::vector<ReferencePanel>& reference = {});

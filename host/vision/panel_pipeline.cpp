@@ -1,5 +1,5 @@
-// The panel pipeline: remap (top half only), median passes, HSV + RGB labels, sides from the horizon rows,
-// top edges by scanning up with the mean colour of each end of a panel.
+// The panel pipeline: remap, median passes and HSV + RGB labels on the horizon rows, sides from them; then remap
+// and median passes on each end of each panel, top edges by scanning up with the mean colour of that end.
 #include "panel_pipeline.hpp"
 
 #include <algorithm>
@@ -33,7 +33,88 @@ PanelPipeline::PanelPipeline(const VisionConfig& config, const CameraCalibration
   source_rows_ = std::clamp(static_cast<int>(std::ceil(hi)) + 2, 1, size_.height);
   map_top_xy_ = map1.rowRange(0, horizon_).clone();
   map_top_frac_ = map2.rowRange(0, horizon_).clone();
+  // The frame pixels each top-half column and row reads (bilinear: floor and floor + 1; a pixel more each side).
+  source_col_lo_.assign(static_cast<std::size_t>(size_.width), size_.width);
+  source_col_hi_.assign(static_cast<std::size_t>(size_.width), 0);
+  source_row_lo_.assign(static_cast<std::size_t>(horizon_), size_.height);
+  source_row_hi_.assign(static_cast<std::size_t>(horizon_), 0);
+  for (int v = 0; v < horizon_; ++v) {
+    const auto* m = map_float.ptr<cv::Vec2f>(v);
+    for (int u = 0; u < size_.width; ++u) {
+      const int x = static_cast<int>(std::floor(m[u][0]));
+      const int y = static_cast<int>(std::floor(m[u][1]));
+      const auto su = static_cast<std::size_t>(u);
+      const auto sv = static_cast<std::size_t>(v);
+      source_col_lo_[su] = std::min(source_col_lo_[su], std::clamp(x - 1, 0, size_.width - 1));
+      source_col_hi_[su] = std::max(source_col_hi_[su], std::clamp(x + 3, 1, size_.width));
+      source_row_lo_[sv] = std::min(source_row_lo_[sv], std::clamp(y - 1, 0, size_.height - 1));
+      source_row_hi_[sv] = std::max(source_row_hi_[sv], std::clamp(y + 3, 1, size_.height));
+    }
+  }
+  const cv::Size top_size(size_.width, horizon_);
+  for (cv::Mat* m : {&top_, &filtered_, &scratch_a_, &scratch_b_}) m->create(top_size, CV_8UC3);
+  labels_.create(top_size, CV_8U);
   column_label_.assign(static_cast<std::size_t>(size_.width), 0);
+}
+
+PanelPipeline::Region PanelPipeline::region(const cv::Rect& top) const {
+  const int m = config_.median_passes * (config_.median_ksize / 2);
+  Region r;
+  r.top = (top + cv::Size(2 * m, 2 * m) - cv::Point(m, m)) & cv::Rect(0, 0, size_.width, horizon_);
+  int c0 = size_.width, c1 = 0, r0 = size_.height, r1 = 0;
+  for (int u = r.top.x; u < r.top.x + r.top.width; ++u) {
+    c0 = std::min(c0, source_col_lo_[static_cast<std::size_t>(u)]);
+    c1 = std::max(c1, source_col_hi_[static_cast<std::size_t>(u)]);
+  }
+  for (int v = r.top.y; v < r.top.y + r.top.height; ++v) {
+    r0 = std::min(r0, source_row_lo_[static_cast<std::size_t>(v)]);
+    r1 = std::max(r1, source_row_hi_[static_cast<std::size_t>(v)]);
+  }
+  r.source = cv::Rect(c0, r0, std::max(c1 - c0, 0), std::max(r1 - r0, 0));
+  return r;
+}
+
+// Exact inside `inner` (the region without its margin): a median at a pixel reads only pixels within
+// ksize / 2 of it, so after p passes the pixels within p * (ksize / 2) of the margin's edge are the only
+// ones that differ from filtering the whole top half; the image's own edges are edges of both.
+void PanelPipeline::filter_region(const cv::Mat& bgr, const Region& r) {
+  const cv::Rect& d = r.top;
+  cv::Mat top = top_(d);
+  cv::remap(bgr, top, map_top_xy_(d), map_top_frac_(d), cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+  const int passes = config_.median_passes;
+  if (passes == 0) {
+    top.copyTo(filtered_(d));
+    return;
+  }
+  cv::Mat src = top;
+  for (int i = 0; i < passes; ++i) {
+    cv::Mat dst = (i % 2 == 0 ? scratch_a_ : scratch_b_)(d);
+    cv::medianBlur(src, dst, config_.median_ksize);
+    src = dst;
+  }
+  const int m = passes * (config_.median_ksize / 2);
+  // Only the exact part: the margin of another region must not overwrite pixels already filtered.
+  const cv::Rect whole(0, 0, size_.width, horizon_);
+  const int x0 = d.x == 0 ? 0 : d.x + m;
+  const int y0 = d.y == 0 ? 0 : d.y + m;
+  const int x1 = d.x + d.width == whole.width ? whole.width : d.x + d.width - m;
+  const int y1 = d.y + d.height == whole.height ? whole.height : d.y + d.height - m;
+  if (x1 <= x0 || y1 <= y0) return;
+  const cv::Rect inner(x0, y0, x1 - x0, y1 - y0);
+  src(inner - d.tl()).copyTo(filtered_(inner));
+}
+
+cv::Mat PanelPipeline::top_half_labels(const cv::Mat& bgr) const {
+  cv::Mat top, filtered, scratch, hsv, labels;
+  cv::remap(bgr, top, map_top_xy_, map_top_frac_, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+  top.copyTo(filtered);
+  for (int i = 0; i < config_.median_passes; ++i) {
+    cv::medianBlur(filtered, scratch, config_.median_ksize);
+    std::swap(filtered, scratch);
+  }
+  labels.create(filtered.size(), CV_8U);
+  label_rows(filtered, hsv, labels, 0, filtered.rows);
+  return labels;
 }
 
 cv::Mat PanelPipeline::undistort_full(const cv::Mat& bgr) const {
@@ -42,18 +123,18 @@ cv::Mat PanelPipeline::undistort_full(const cv::Mat& bgr) const {
   return out;
 }
 
-void PanelPipeline::label_pixels() {
-  cv::cvtColor(filtered_, hsv_, cv::COLOR_BGR2HSV);
-  labels_.create(filtered_.size(), CV_8U);
-  for (int v = 0; v < filtered_.rows; ++v) {
-    const auto* bgr = filtered_.ptr<std::uint8_t>(v);
-    const auto* hsv = hsv_.ptr<std::uint8_t>(v);
-    auto* lab = labels_.ptr<std::uint8_t>(v);
-    for (int u = 0; u < filtered_.cols; ++u) {
+void PanelPipeline::label_rows(const cv::Mat& filtered, cv::Mat& hsv, cv::Mat& labels, int row_lo, int row_hi) const {
+  const cv::Mat rows = filtered.rowRange(row_lo, row_hi);
+  cv::cvtColor(rows, hsv, cv::COLOR_BGR2HSV);
+  for (int v = row_lo; v < row_hi; ++v) {
+    const auto* bgr = filtered.ptr<std::uint8_t>(v);
+    const auto* h = hsv.ptr<std::uint8_t>(v - row_lo);
+    auto* lab = labels.ptr<std::uint8_t>(v);
+    for (int u = 0; u < filtered.cols; ++u) {
       const int k = 3 * u;
       std::uint8_t l = 0;
       for (int c = 0; c < kPanelColours; ++c) {
-        if (rules_[static_cast<std::size_t>(c)].holds(hsv[k], hsv[k + 1], hsv[k + 2], bgr[k], bgr[k + 1], bgr[k + 2])) {
+        if (rules_[static_cast<std::size_t>(c)].holds(h[k], h[k + 1], h[k + 2], bgr[k], bgr[k + 1], bgr[k + 2])) {
           l = static_cast<std::uint8_t>(c + 1);
           break;
         }
@@ -150,22 +231,23 @@ double PanelPipeline::scan_top(int col_lo, int col_hi, const PixelRule& rule) co
 }
 
 const std::vector<PanelDetection>& PanelPipeline::detect(const cv::Mat& bgr) {
+  struct Whole final : FrameRegions {
+    void need(const cv::Rect&) override {}
+  } whole;
+  return detect(bgr, whole);
+}
+
+const std::vector<PanelDetection>& PanelPipeline::detect(const cv::Mat& bgr, FrameRegions& regions) {
   if (bgr.type() != CV_8UC3 || bgr.size() != size_) {
     throw std::invalid_argument("vision: expected a " + std::to_string(size_.width) + " x " + std::to_string(size_.height) +
                                 " BGR image (the calibration's size), got " + std::to_string(bgr.cols) + " x " +
                                 std::to_string(bgr.rows) + " with " + std::to_string(bgr.channels()) + " channel(s)");
   }
-  cv::remap(bgr, top_, map_top_xy_, map_top_frac_, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
-  if (config_.median_passes == 0) {
-    top_.copyTo(filtered_);
-  } else {
-    cv::medianBlur(top_, filtered_, config_.median_ksize);
-    for (int i = 1; i < config_.median_passes; ++i) {
-      cv::medianBlur(filtered_, scratch_, config_.median_ksize);
-      std::swap(filtered_, scratch_);
-    }
-  }
-  label_pixels();
+  const int side_rows = std::min(config_.side_rows, horizon_);
+  const Region sides = region(cv::Rect(0, horizon_ - side_rows, size_.width, side_rows));
+  regions.need(sides.source);
+  filter_region(bgr, sides);
+  label_rows(filtered_, hsv_, labels_, horizon_ - side_rows, horizon_);
   find_sides();
   const double below_per_above = (config_.camera_height_m - config_.panel_bottom_m) / (config_.panel_top_m - config_.camera_height_m);
   for (PanelDetection& d : panels_) {
@@ -178,6 +260,11 @@ const std::vector<PanelDetection>& PanelPipeline::detect(const cv::Mat& bgr) {
     const int strip = std::min(config_.strip_width_px, width - 2 * inset);
     const int lo = d.left_px + inset;
     const int hi = d.right_px - inset;
+    for (const cv::Rect strip_cols : {cv::Rect(lo, 0, strip, horizon_), cv::Rect(hi - strip, 0, strip, horizon_)}) {
+      const Region r = region(strip_cols);
+      regions.need(r.source);
+      filter_region(bgr, r);
+    }
     const double top_left = scan_top(lo, lo + strip, rule);
     const double top_right = scan_top(hi - strip, hi, rule);
     const double centre_left = lo + 0.5 * strip;

@@ -22,6 +22,16 @@ struct PanelDetection {
   int height_px = 0;  // its full height, from the panel geometry (VisionConfig), bottom clipped to the image
 };
 
+// What detect() reads of a frame, asked for before it reads it: a renderer can draw only these pixels.
+class FrameRegions {
+ public:
+  // The frame's pixels in `distorted` (frame coordinates, inside the frame) are needed now.
+  virtual void need(const cv::Rect& distorted) = 0;
+
+ protected:
+  ~FrameRegions() = default;
+};
+
 // One camera's pipeline. Frames are CV_8UC3 BGR of the calibration's size. The undistorted image keeps the
 // calibration's focal lengths with the principal point moved to the image centre, so the top half is the
 // part above the horizon. Scratch buffers are kept between frames: one pipeline per thread.
@@ -30,11 +40,14 @@ class PanelPipeline {
   PanelPipeline(const VisionConfig& config, const CameraCalibration& calibration);
 
   // The panels in the frame, left to right. Throws std::invalid_argument for a frame of the wrong size/type.
+  // Only what the panels need is undistorted and filtered: the rows above the horizon that decide the sides
+  // (side_rows), then, per panel, the columns its top edges are scanned in.
   const std::vector<PanelDetection>& detect(const cv::Mat& bgr);
+  // The same, with `regions` told each part of the frame before it is read (bgr is filled in meanwhile).
+  const std::vector<PanelDetection>& detect(const cv::Mat& bgr, FrameRegions& regions);
 
-  // After detect(): the undistorted, filtered top half (BGR) and its colour labels (0 none, 1 + colour).
-  [[nodiscard]] const cv::Mat& filtered_top() const { return filtered_; }
-  [[nodiscard]] const cv::Mat& labels() const { return labels_; }
+  // The colour labels of the whole top half (0 none, 1 + colour), for people: all of it undistorted and filtered.
+  [[nodiscard]] cv::Mat top_half_labels(const cv::Mat& bgr) const;
   // The whole frame undistorted (for people; detect() undistorts only the top half).
   [[nodiscard]] cv::Mat undistort_full(const cv::Mat& bgr) const;
   [[nodiscard]] const cv::Matx33d& undistorted_camera_matrix() const { return new_k_; }
@@ -45,7 +58,14 @@ class PanelPipeline {
   [[nodiscard]] const VisionConfig& config() const { return config_; }
 
  private:
-  void label_pixels();
+  struct Region {  // a part of the top half and the part of the frame its filtered pixels are made from
+    cv::Rect top;
+    cv::Rect source;
+  };
+  // The filtered pixels of `top` exact (as if the whole top half were filtered), read through a margin.
+  [[nodiscard]] Region region(const cv::Rect& top) const;
+  void filter_region(const cv::Mat& bgr, const Region& r);
+  void label_rows(const cv::Mat& filtered, cv::Mat& hsv, cv::Mat& labels, int row_lo, int row_hi) const;
   void find_sides();
   [[nodiscard]] cv::Vec3d row_mean(int row, int col_lo, int col_hi) const;
   // The top edge (pixel edges, sub-pixel) of the panel in the columns [col_lo, col_hi).
@@ -60,7 +80,9 @@ class PanelPipeline {
   std::array<PixelRule, kPanelColours> rules_{};
   cv::Mat map_top_xy_, map_top_frac_;  // remap for the top half only
   cv::Mat map_full_xy_, map_full_frac_;
-  cv::Mat top_, filtered_, scratch_, hsv_, labels_;
+  std::vector<int> source_col_lo_, source_col_hi_;  // per top-half column: the frame columns its remap reads
+  std::vector<int> source_row_lo_, source_row_hi_;  // per top-half row: the frame rows
+  cv::Mat top_, filtered_, scratch_a_, scratch_b_, hsv_, labels_;
   std::vector<int> column_label_;
   std::vector<PanelDetection> panels_;
 };

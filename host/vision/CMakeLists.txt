@@ -3,6 +3,7 @@ add_library(wmaze_vision
   colour_rules.cpp
   vision_config.cpp
   calibration.cpp
+  median3.cpp
   panel_pipeline.cpp
   overlay.cpp
   compare.cpp)

@@ -8,7 +8,13 @@
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
+#include "median3.hpp"
+
 namespace wmaze::vision {
+
+namespace {
+constexpr int kMinRegionWidth = 8;  // px: 24 bytes a row, so the median runs 16 bytes at a time
+}  // namespace
 
 PanelPipeline::PanelPipeline(const VisionConfig& config, const CameraCalibration& calibration)
     : config_(config), calibration_(calibration), size_(calibration.image_size) {
@@ -89,7 +95,11 @@ void PanelPipeline::filter_region(const cv::Mat& bgr, const Region& r) {
   cv::Mat src = top;
   for (int i = 0; i < passes; ++i) {
     cv::Mat dst = (i % 2 == 0 ? scratch_a_ : scratch_b_)(d);
-    cv::medianBlur(src, dst, config_.median_ksize);
+    if (config_.median_ksize == 3) {
+      median3x3(src, dst, padded_);
+    } else {
+      cv::medianBlur(src, dst, config_.median_ksize);
+    }
     src = dst;
   }
   const int m = passes * (config_.median_ksize / 2);
@@ -237,6 +247,12 @@ const std::vector<PanelDetection>& PanelPipeline::detect(const cv::Mat& bgr) {
   return detect(bgr, whole);
 }
 
+void PanelPipeline::filter_strips(const cv::Mat& bgr, FrameRegions& regions, const cv::Rect& top) {
+  const Region r = region(top);
+  regions.need(r.source);
+  filter_region(bgr, r);
+}
+
 const std::vector<PanelDetection>& PanelPipeline::detect(const cv::Mat& bgr, FrameRegions& regions) {
   if (bgr.type() != CV_8UC3 || bgr.size() != size_) {
     throw std::invalid_argument("vision: expected a " + std::to_string(size_.width) + " x " + std::to_string(size_.height) +
@@ -260,10 +276,16 @@ const std::vector<PanelDetection>& PanelPipeline::detect(const cv::Mat& bgr, Fra
     const int strip = std::min(config_.strip_width_px, width - 2 * inset);
     const int lo = d.left_px + inset;
     const int hi = d.right_px - inset;
-    for (const cv::Rect strip_cols : {cv::Rect(lo, 0, strip, horizon_), cv::Rect(hi - strip, 0, strip, horizon_)}) {
-      const Region r = region(strip_cols);
-      regions.need(r.source);
-      filter_region(bgr, r);
+    // Each end's strip, or one region for both when they are close; at least kMinRegionWidth wide.
+    auto wide = [&](int x0, int x1) {
+      const int grow = std::max(kMinRegionWidth - (x1 - x0), 0);
+      return cv::Rect(x0 - grow / 2, 0, x1 - x0 + grow, horizon_) & cv::Rect(0, 0, size_.width, horizon_);
+    };
+    if (hi - lo <= 2 * kMinRegionWidth) {
+      filter_strips(bgr, regions, wide(lo, hi));
+    } else {
+      filter_strips(bgr, regions, wide(lo, lo + strip));
+      filter_strips(bgr, regions, wide(hi - strip, hi));
     }
     const double top_left = scan_top(lo, lo + strip, rule);
     const double top_right = scan_top(hi - strip, hi, rule);

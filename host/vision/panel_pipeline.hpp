@@ -65,6 +65,7 @@ class PanelPipeline {
   // The filtered pixels of `top` exact (as if the whole top half were filtered), read through a margin.
   [[nodiscard]] Region region(const cv::Rect& top) const;
   void filter_region(const cv::Mat& bgr, const Region& r);
+  void filter_strips(const cv::Mat& bgr, FrameRegions& regions, const cv::Rect& top);
   void label_rows(const cv::Mat& filtered, cv::Mat& hsv, cv::Mat& labels, int row_lo, int row_hi) const;
   void find_sides();
   [[nodiscard]] cv::Vec3d row_mean(int row, int col_lo, int col_hi) const;
@@ -82,7 +83,7 @@ class PanelPipeline {
   cv::Mat map_full_xy_, map_full_frac_;
   std::vector<int> source_col_lo_, source_col_hi_;  // per top-half column: the frame columns its remap reads
   std::vector<int> source_row_lo_, source_row_hi_;  // per top-half row: the frame rows
-  cv::Mat top_, filtered_, scratch_a_, scratch_b_, hsv_, labels_;
+  cv::Mat top_, filtered_, scratch_a_, scratch_b_, padded_, hsv_, labels_;
   std::vector<int> column_label_;
   std::vector<PanelDetection> panels_;
 };

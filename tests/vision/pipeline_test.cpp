@@ -5,12 +5,26 @@
 
 #include "sim/world/render.hpp"
 #include "vision/compare.hpp"
+#include "vision/median3.hpp"
 #include "vision/panel_pipeline.hpp"
 #include "vision/vision_config.hpp"
 #include "vision_test_util.hpp"
 
 namespace wmaze::vision {
 namespace {
+
+TEST(Median3, equals_opencvs_median_blur_on_wide_narrow_and_tiny_images) {
+  cv::RNG rng(3);
+  cv::Mat scratch;
+  for (const cv::Size size : {cv::Size(640, 240), cv::Size(12, 240), cv::Size(7, 9), cv::Size(5, 3), cv::Size(1, 1), cv::Size(33, 1)}) {
+    cv::Mat src(size, CV_8UC3);
+    rng.fill(src, cv::RNG::UNIFORM, 0, 256);
+    cv::Mat expected, got;
+    cv::medianBlur(src, expected, 3);
+    median3x3(src, got, scratch);
+    EXPECT_EQ(cv::norm(expected, got, cv::NORM_INF), 0.0) << size.width << " x " << size.height;
+  }
+}
 
 TEST(VisionConfig, the_shipped_file_equals_the_built_in_defaults) {
   const VisionConfig file = testing::lab_config();

@@ -1,4 +1,4 @@
-// Rendered-camera perception: render each camera at the robot's pose, run the pipeline, bin the panels.
+// Rendered-camera perception: each camera at the robot's pose, drawn where the pipeline reads, then the panels binned.
 #include "run/rendered_robot.hpp"
 
 #include "vision/overlay.hpp"
@@ -14,12 +14,23 @@ RenderedCameraRobot::RenderedCameraRobot(const world::Scenario& scenario, const 
   size_ = config_.bins_per_camera() * static_cast<int>(pipelines_.size());
 }
 
+namespace {
+// The pipeline's reads drawn as it makes them: the rows at the horizon, then the ends of the panels found there.
+struct DrawOnDemand final : vision::FrameRegions {
+  world::Renderer& renderer;
+  int camera;
+  DrawOnDemand(world::Renderer& r, int c) : renderer(r), camera(c) {}
+  void need(const cv::Rect& distorted) override { renderer.draw_region(camera, distorted); }
+};
+}  // namespace
+
 void RenderedCameraRobot::perceive(Eigen::VectorXf& out) {
   for (std::size_t c = 0; c < pipelines_.size(); ++c) {
-    // Only the rows the pipeline's top half is made from are rendered.
-    renderer_.render(world_.pose(), static_cast<int>(c), world::draw_lighting(renderer_.params(), rng_), rng_, frame_[c],
-                     pipelines_[c].source_rows());
-    found_[c] = pipelines_[c].detect(frame_[c]);
+    const int camera = static_cast<int>(c);
+    renderer_.start_frame(world_.pose(), camera, world::draw_lighting(renderer_.params(), rng_), rng_, frame_[c],
+                          pipelines_[c].source_rows());
+    DrawOnDemand draw(renderer_, camera);
+    found_[c] = pipelines_[c].detect(frame_[c], draw);
     ++frames_;
   }
   vision::perceptual_vector(config_, found_, out);

@@ -32,7 +32,8 @@ class RenderedCameraRobot final : public experiment::Robot, public view::CameraF
     return {p.x_m, p.y_m, p.heading_rad};
   }
   [[nodiscard]] std::int64_t frames() const { return frames_; }
-  // The last images, each with its panels (vision::draw_overlay).
+  // The last images, each with its panels (vision::draw_overlay). Only what the pipeline read is drawn: the
+  // rows at the horizon and the ends of the panels; the rest is black.
   [[nodiscard]] std::vector<cv::Mat> annotated_frames() const override;
 
  private:

@@ -1,4 +1,5 @@
-// The renderer: per-column ray casting into an undistorted canvas, one remap through the lens, then the sensor.
+// The renderer: per-column ray casting into an undistorted canvas, one remap through the lens, then the sensor;
+// all of it per region of the image, casting only the canvas columns a region reads.
 #include "render.hpp"
 
 #include <algorithm>
@@ -29,10 +30,26 @@ struct Renderer::CameraData {
   cv::Mat map_frac;
   cv::Mat vignette;  // CV_32F gain per image pixel
   cv::Mat canvas;
-  cv::Mat warped;
+  cv::Mat warped;   // the first `rows` image rows through the lens
+  cv::Mat blurred;  // the same, blurred
   cv::Mat noise;  // CV_16SC3, a Gaussian field a little larger than the image, scaled by the noise sigma
   std::vector<int> canvas_rows_for;  // canvas rows needed to render the first r image rows
+  std::vector<int> canvas_col_lo, canvas_col_hi;  // per image column: the canvas columns its remap reads
   std::vector<float> row_gain;
+
+  struct Frame {  // the frame being drawn (start_frame)
+    Vec2 p, fwd, right;
+    int rows = 0;
+    int canvas_rows = 0;
+    std::array<float, 3> gain{};
+    bool noisy = false;
+    bool neutral = false;
+    int dx = 0, dy = 0;
+    float sign = 1.0f;
+    cv::Mat out;                     // a header on the caller's image
+    std::vector<std::uint8_t> cast;  // per canvas column: cast this frame
+    std::vector<cv::Rect> drawn;     // regions drawn this frame (blackened again by the next start_frame)
+  } frame;
 
   CameraData(const Camera& c, const Lens& l) : camera(c), lens(c, l) {}
 
@@ -168,6 +185,18 @@ void Renderer::CameraData::build_remap() {
     }
   }
   cv::convertMaps(map, cv::noArray(), map_xy, map_frac, CV_16SC2);
+  // Bilinear reads floor and floor + 1 of the (transposed) canvas row; a column more each side for safety.
+  canvas_col_lo.assign(static_cast<std::size_t>(size.width), canvas_size.width);
+  canvas_col_hi.assign(static_cast<std::size_t>(size.width), 0);
+  for (int v = 0; v < size.height; ++v) {
+    const auto* row = map.ptr<cv::Vec2f>(v);
+    for (int u = 0; u < size.width; ++u) {
+      const int c = static_cast<int>(std::floor(row[u][1]));
+      const auto su = static_cast<std::size_t>(u);
+      canvas_col_lo[su] = std::min(canvas_col_lo[su], std::clamp(c - 1, 0, canvas_size.width));
+      canvas_col_hi[su] = std::max(canvas_col_hi[su], std::clamp(c + 3, 0, canvas_size.width));
+    }
+  }
   canvas_rows_for.assign(static_cast<std::size_t>(size.height) + 1, 0);
   int need = 0;
   for (int v = 0; v < size.height; ++v) {
@@ -238,11 +267,11 @@ Renderer::~Renderer() = default;
 
 const LensModel& Renderer::lens(int camera) const { return cameras_.at(static_cast<std::size_t>(camera))->lens; }
 
-void Renderer::render_canvas(const Pose& pose, CameraData& cam, int canvas_rows) {
-  const double heading = pose.heading_rad + cam.camera.heading_rad;
-  const Vec2 fwd{std::cos(heading), std::sin(heading)};
-  const Vec2 right{fwd.y, -fwd.x};
-  const Vec2 p{pose.x_m, pose.y_m};
+void Renderer::render_columns(CameraData& cam, int col_lo, int col_hi) {
+  const Vec2 fwd = cam.frame.fwd;
+  const Vec2 right = cam.frame.right;
+  const Vec2 p = cam.frame.p;
+  const int canvas_rows = cam.frame.canvas_rows;
   const double f = cam.focal_px;
   const double cam_h = cam.camera.height_m;
   const auto background = bgr(params_.background_rgb);
@@ -257,7 +286,7 @@ void Renderer::render_canvas(const Pose& pose, CameraData& cam, int canvas_rows)
 
   auto row_of = [&](double height_m, double z) { return f * (cam_h - height_m) / z + cam.origin_y; };
   Column col;
-  for (int i = 0; i < cam.canvas_size.width; ++i) {
+  for (int i = col_lo; i < col_hi; ++i) {
     const double xn = (i - cam.origin_x) / f;
     const Vec2 d = fwd + xn * right;  // forward component 1: the ray parameter is the depth
     double z = std::numeric_limits<double>::infinity();
@@ -315,50 +344,108 @@ void Renderer::render_canvas(const Pose& pose, CameraData& cam, int canvas_rows)
 }
 
 void Renderer::render(const Pose& pose, int camera, const Lighting& lighting, Rng& noise, cv::Mat& out, int rows) {
+  start_frame(pose, camera, lighting, noise, out, rows);
+  const CameraData& cam = *cameras_.at(static_cast<std::size_t>(camera));
+  draw_region(camera, cv::Rect(0, 0, cam.lens.image_size().width, cam.frame.rows));
+}
+
+void Renderer::start_frame(const Pose& pose, int camera, const Lighting& lighting, Rng& noise, cv::Mat& out, int rows) {
   CameraData& cam = *cameras_.at(static_cast<std::size_t>(camera));
+  CameraData::Frame& fr = cam.frame;
   const cv::Size size = cam.lens.image_size();
-  rows = rows <= 0 ? size.height : std::min(rows, size.height);
-  render_canvas(pose, cam, cam.canvas_rows_for[static_cast<std::size_t>(rows)]);
-  const auto bg = params_.background_rgb;
-  cam.warped.create(size, CV_8UC3);
-  cv::Mat roi = cam.warped.rowRange(0, rows);
-  cv::remap(cam.canvas, roi, cam.map_xy.rowRange(0, rows), cam.map_frac.rowRange(0, rows), cv::INTER_LINEAR,
-            cv::BORDER_CONSTANT, cv::Scalar(bg.b, bg.g, bg.r));
-  if (params_.blur_sigma_px > 0.0) cv::GaussianBlur(roi, roi, cv::Size(0, 0), params_.blur_sigma_px);
+  fr.rows = rows <= 0 ? size.height : std::min(rows, size.height);
+  fr.canvas_rows = cam.canvas_rows_for[static_cast<std::size_t>(fr.rows)];
+  const double heading = pose.heading_rad + cam.camera.heading_rad;
+  fr.fwd = {std::cos(heading), std::sin(heading)};
+  fr.right = {fr.fwd.y, -fr.fwd.x};
+  fr.p = {pose.x_m, pose.y_m};
   // A simple tint for an imperfect white balance: warmer light, more red and less blue, relative to 6500 K.
   const double t = lighting.colour_temperature_k;
-  const std::array<float, 3> gain{static_cast<float>(lighting.exposure * std::pow(t / 6500.0, 0.45)),
-                                  static_cast<float>(lighting.exposure),
-                                  static_cast<float>(lighting.exposure * std::pow(6500.0 / t, 0.35))};
-  const bool noisy = params_.noise_sigma > 0.0;
-  const bool neutral = gain[0] == 1.0f && gain[1] == 1.0f && gain[2] == 1.0f && params_.vignetting == 0.0;
-  out.create(size, CV_8UC3);
-  if (rows < size.height) out.rowRange(rows, size.height).setTo(cv::Scalar(0, 0, 0));
-  if (neutral && !noisy) {
-    roi.copyTo(out.rowRange(0, rows));
+  fr.gain = {static_cast<float>(lighting.exposure * std::pow(t / 6500.0, 0.45)), static_cast<float>(lighting.exposure),
+             static_cast<float>(lighting.exposure * std::pow(6500.0 / t, 0.35))};
+  fr.noisy = params_.noise_sigma > 0.0;
+  fr.neutral = fr.gain[0] == 1.0f && fr.gain[1] == 1.0f && fr.gain[2] == 1.0f && params_.vignetting == 0.0;
+  fr.dx = fr.dy = 0;
+  fr.sign = 1.0f;
+  if (fr.noisy) {
+    fr.dx = noise.below(kNoiseMargin);
+    fr.dy = noise.below(kNoiseMargin);
+    fr.sign = noise.uniform() < 0.5 ? -1.0f : 1.0f;
+  }
+  // Black where nothing is drawn: only what the last frame drew, when it is the same image.
+  const bool same_image = out.data != nullptr && out.data == fr.out.data && out.size() == size && out.type() == CV_8UC3;
+  if (same_image) {
+    for (const cv::Rect& r : fr.drawn) out(r).setTo(cv::Scalar(0, 0, 0));
+  } else {
+    out.create(size, CV_8UC3);
+    out.setTo(cv::Scalar(0, 0, 0));
+  }
+  fr.out = out;
+  fr.drawn.clear();
+  fr.cast.assign(static_cast<std::size_t>(cam.canvas_size.width), 0);
+  cam.warped.create(fr.rows, size.width, CV_8UC3);
+  if (params_.blur_sigma_px > 0.0) cam.blurred.create(fr.rows, size.width, CV_8UC3);
+}
+
+void Renderer::draw_region(int camera, const cv::Rect& region) {
+  CameraData& cam = *cameras_.at(static_cast<std::size_t>(camera));
+  CameraData::Frame& fr = cam.frame;
+  const cv::Size size = cam.lens.image_size();
+  const cv::Rect image(0, 0, size.width, fr.rows);
+  const cv::Rect r = region & image;
+  if (r.empty()) return;
+  // The blur reads this far: the pixels of r are exact when the lens image is exact on r grown by it.
+  const bool blur = params_.blur_sigma_px > 0.0;
+  const int reach = blur ? (cvRound(params_.blur_sigma_px * 3 * 2 + 1) | 1) / 2 : 0;
+  const cv::Rect grown = cv::Rect(r.x - reach, r.y - reach, r.width + 2 * reach, r.height + 2 * reach) & image;
+  int c0 = cam.canvas_size.width, c1 = 0;
+  for (int u = grown.x; u < grown.x + grown.width; ++u) {
+    c0 = std::min(c0, cam.canvas_col_lo[static_cast<std::size_t>(u)]);
+    c1 = std::max(c1, cam.canvas_col_hi[static_cast<std::size_t>(u)]);
+  }
+  for (int i = c0; i < c1;) {  // cast the columns not cast yet, run by run
+    if (fr.cast[static_cast<std::size_t>(i)] != 0) {
+      ++i;
+      continue;
+    }
+    int j = i;
+    while (j < c1 && fr.cast[static_cast<std::size_t>(j)] == 0) fr.cast[static_cast<std::size_t>(j++)] = 1;
+    render_columns(cam, i, j);
+    i = j;
+  }
+  const auto bg = params_.background_rgb;
+  cv::Mat warped = cam.warped(grown);
+  cv::remap(cam.canvas, warped, cam.map_xy(grown), cam.map_frac(grown), cv::INTER_LINEAR, cv::BORDER_CONSTANT,
+            cv::Scalar(bg.b, bg.g, bg.r));
+  const cv::Mat* sensor = &cam.warped;
+  if (blur) {
+    // A region inside the image reads the lens image's neighbours outside `grown` (stale): only the outer
+    // `reach` pixels of `grown` see them, and those are not kept.
+    cv::Mat blurred = cam.blurred(grown);
+    cv::GaussianBlur(warped, blurred, cv::Size(0, 0), params_.blur_sigma_px);
+    sensor = &cam.blurred;
+  }
+  fr.drawn.push_back(r);
+  cv::Mat out = fr.out;
+  if (fr.neutral && !fr.noisy) {
+    (*sensor)(r).copyTo(out(r));
     return;
   }
-  int dx = 0, dy = 0;
-  float sign = 1.0f;
-  if (noisy) {
-    dx = noise.below(kNoiseMargin);
-    dy = noise.below(kNoiseMargin);
-    sign = noise.uniform() < 0.5 ? -1.0f : 1.0f;
-  }
-  const int n = 3 * size.width;
+  const int n = 3 * r.width;
   cam.row_gain.resize(static_cast<std::size_t>(n));
-  for (int v = 0; v < rows; ++v) {
-    const auto* in = cam.warped.ptr<std::uint8_t>(v);
-    const auto* vig = cam.vignette.ptr<float>(v);
-    auto* o = out.ptr<std::uint8_t>(v);
+  for (int v = r.y; v < r.y + r.height; ++v) {
+    const auto* in = sensor->ptr<std::uint8_t>(v) + 3 * r.x;
+    const auto* vig = cam.vignette.ptr<float>(v) + r.x;
+    auto* o = out.ptr<std::uint8_t>(v) + 3 * r.x;
     float* g = cam.row_gain.data();
-    for (int u = 0; u < size.width; ++u) {
-      g[3 * u] = gain[0] * vig[u];
-      g[3 * u + 1] = gain[1] * vig[u];
-      g[3 * u + 2] = gain[2] * vig[u];
+    for (int u = 0; u < r.width; ++u) {
+      g[3 * u] = fr.gain[0] * vig[u];
+      g[3 * u + 1] = fr.gain[1] * vig[u];
+      g[3 * u + 2] = fr.gain[2] * vig[u];
     }
-    if (noisy) {
-      const std::int16_t* nz = cam.noise.ptr<std::int16_t>(v + dy) + 3 * dx;
+    if (fr.noisy) {
+      const std::int16_t* nz = cam.noise.ptr<std::int16_t>(v + fr.dy) + 3 * (fr.dx + r.x);
+      const float sign = fr.sign;
       for (int k = 0; k < n; ++k) {
         const float value = static_cast<float>(in[k]) * g[k] + sign * static_cast<float>(nz[k]);
         o[k] = static_cast<std::uint8_t>(std::clamp(value + 0.5f, 0.0f, 255.0f));

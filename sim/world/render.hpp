@@ -58,6 +58,12 @@ class Renderer {
   // scenario has no noise). rows > 0 renders only the first `rows` rows (the rest is black): all a consumer
   // of the top half needs, at about half the cost.
   void render(const Pose& pose, int camera, const Lighting& lighting, Rng& noise, cv::Mat& bgr, int rows = 0);
+  // The same image drawn piecewise, for a consumer that reads only parts of it (vision::FrameRegions):
+  // start_frame() draws from `noise` what render() draws and blackens bgr; each draw_region() then fills the
+  // pixels of a rectangle exactly as render() fills them (the canvas columns it needs are cast once a frame).
+  // bgr must stay the same Mat until the next start_frame() of that camera.
+  void start_frame(const Pose& pose, int camera, const Lighting& lighting, Rng& noise, cv::Mat& bgr, int rows = 0);
+  void draw_region(int camera, const cv::Rect& region);
   // Every panel visible in that image, left to right in the undistorted image.
   [[nodiscard]] std::vector<PanelTruth> truth(const Pose& pose, int camera) const;
 
@@ -72,7 +78,7 @@ class Renderer {
     Vec2 unit;
     std::vector<PanelOnWall> panels;
   };
-  void render_canvas(const Pose& pose, CameraData& cam, int canvas_rows);
+  void render_columns(CameraData& cam, int col_lo, int col_hi);
 
   Scenario scenario_;
   RenderParams params_;

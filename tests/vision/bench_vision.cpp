@@ -100,6 +100,43 @@ void BM_RenderAndSegmentPairTopHalf(benchmark::State& state) {
 }
 BENCHMARK(BM_RenderAndSegmentPairTopHalf)->Unit(benchmark::kMillisecond);
 
+// What the rendered-camera robot does per step since the pipeline says what it reads: render only those pixels.
+void BM_RenderOnDemandAndSegmentPair(benchmark::State& state) {
+  cv::setNumThreads(1);
+  Pairs& p = pairs();
+  const vision::VisionConfig config = vision::testing::lab_config();
+  std::vector<vision::PanelPipeline> pipes;
+  for (int c = 0; c < 2; ++c) pipes.emplace_back(config, vision::testing::calibration_of(p.renderer.lens(c)));
+  struct Draw final : vision::FrameRegions {
+    world::Renderer* renderer = nullptr;
+    int camera = 0;
+    std::int64_t pixels = 0;
+    void need(const cv::Rect& r) override {
+      renderer->draw_region(camera, r);
+      pixels += r.area();
+    }
+  } draw;
+  draw.renderer = &p.renderer;
+  world::Rng rng(1);
+  std::array<cv::Mat, 2> frames;
+  std::vector<std::vector<vision::PanelDetection>> found(2);
+  Eigen::VectorXf v;
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const world::Pose& pose = p.poses[i++ % p.poses.size()];
+    for (std::size_t c = 0; c < 2; ++c) {
+      draw.camera = static_cast<int>(c);
+      p.renderer.start_frame(pose, draw.camera, world::draw_lighting(p.renderer.params(), rng), rng, frames[c], pipes[c].source_rows());
+      found[c] = pipes[c].detect(frames[c], draw);
+    }
+    vision::perceptual_vector(config, found, v);
+    benchmark::DoNotOptimize(v.data());
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
+  state.counters["px_per_frame"] = static_cast<double>(draw.pixels) / (2.0 * static_cast<double>(state.iterations()));
+}
+BENCHMARK(BM_RenderOnDemandAndSegmentPair)->Unit(benchmark::kMillisecond);
+
 }  // namespace
 
 BENCHMARK_MAIN();

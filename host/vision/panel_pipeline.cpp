@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
@@ -14,6 +15,7 @@ namespace wmaze::vision {
 
 namespace {
 constexpr int kMinRegionWidth = 8;  // px: 24 bytes a row, so the median runs 16 bytes at a time
+constexpr int kChunkRows = 32;      // a strip is filtered this many rows at a time, bottom up, as far as its scan reads
 }  // namespace
 
 PanelPipeline::PanelPipeline(const VisionConfig& config, const CameraCalibration& calibration)
@@ -39,24 +41,7 @@ PanelPipeline::PanelPipeline(const VisionConfig& config, const CameraCalibration
   source_rows_ = std::clamp(static_cast<int>(std::ceil(hi)) + 2, 1, size_.height);
   map_top_xy_ = map1.rowRange(0, horizon_).clone();
   map_top_frac_ = map2.rowRange(0, horizon_).clone();
-  // The frame pixels each top-half column and row reads (bilinear: floor and floor + 1; a pixel more each side).
-  source_col_lo_.assign(static_cast<std::size_t>(size_.width), size_.width);
-  source_col_hi_.assign(static_cast<std::size_t>(size_.width), 0);
-  source_row_lo_.assign(static_cast<std::size_t>(horizon_), size_.height);
-  source_row_hi_.assign(static_cast<std::size_t>(horizon_), 0);
-  for (int v = 0; v < horizon_; ++v) {
-    const auto* m = map_float.ptr<cv::Vec2f>(v);
-    for (int u = 0; u < size_.width; ++u) {
-      const int x = static_cast<int>(std::floor(m[u][0]));
-      const int y = static_cast<int>(std::floor(m[u][1]));
-      const auto su = static_cast<std::size_t>(u);
-      const auto sv = static_cast<std::size_t>(v);
-      source_col_lo_[su] = std::min(source_col_lo_[su], std::clamp(x - 1, 0, size_.width - 1));
-      source_col_hi_[su] = std::max(source_col_hi_[su], std::clamp(x + 3, 1, size_.width));
-      source_row_lo_[sv] = std::min(source_row_lo_[sv], std::clamp(y - 1, 0, size_.height - 1));
-      source_row_hi_[sv] = std::max(source_row_hi_[sv], std::clamp(y + 3, 1, size_.height));
-    }
-  }
+  map_top_float_ = map_float;
   const cv::Size top_size(size_.width, horizon_);
   for (cv::Mat* m : {&top_, &filtered_, &scratch_a_, &scratch_b_}) m->create(top_size, CV_8UC3);
   labels_.create(top_size, CV_8U);
@@ -67,16 +52,23 @@ PanelPipeline::Region PanelPipeline::region(const cv::Rect& top) const {
   const int m = config_.median_passes * (config_.median_ksize / 2);
   Region r;
   r.top = (top + cv::Size(2 * m, 2 * m) - cv::Point(m, m)) & cv::Rect(0, 0, size_.width, horizon_);
-  int c0 = size_.width, c1 = 0, r0 = size_.height, r1 = 0;
-  for (int u = r.top.x; u < r.top.x + r.top.width; ++u) {
-    c0 = std::min(c0, source_col_lo_[static_cast<std::size_t>(u)]);
-    c1 = std::max(c1, source_col_hi_[static_cast<std::size_t>(u)]);
-  }
+  // The frame pixels the remap reads for it: bilinear reads floor and floor + 1; a pixel more each side.
+  float x_lo = std::numeric_limits<float>::infinity(), x_hi = -x_lo, y_lo = x_lo, y_hi = -x_lo;
   for (int v = r.top.y; v < r.top.y + r.top.height; ++v) {
-    r0 = std::min(r0, source_row_lo_[static_cast<std::size_t>(v)]);
-    r1 = std::max(r1, source_row_hi_[static_cast<std::size_t>(v)]);
+    const auto* map = map_top_float_.ptr<cv::Vec2f>(v);
+    for (int u = r.top.x; u < r.top.x + r.top.width; ++u) {
+      x_lo = std::min(x_lo, map[u][0]);
+      x_hi = std::max(x_hi, map[u][0]);
+      y_lo = std::min(y_lo, map[u][1]);
+      y_hi = std::max(y_hi, map[u][1]);
+    }
   }
-  r.source = cv::Rect(c0, r0, std::max(c1 - c0, 0), std::max(r1 - r0, 0));
+  if (r.top.empty()) return r;
+  const int c0 = std::clamp(static_cast<int>(std::floor(x_lo)) - 1, 0, size_.width - 1);
+  const int c1 = std::clamp(static_cast<int>(std::floor(x_hi)) + 3, c0 + 1, size_.width);
+  const int r0 = std::clamp(static_cast<int>(std::floor(y_lo)) - 1, 0, size_.height - 1);
+  const int r1 = std::clamp(static_cast<int>(std::floor(y_hi)) + 3, r0 + 1, size_.height);
+  r.source = cv::Rect(c0, r0, c1 - c0, r1 - r0);
   return r;
 }
 
@@ -212,10 +204,22 @@ cv::Vec3d PanelPipeline::row_mean(int row, int col_lo, int col_hi) const {
   return {b / n, g / n, r / n};
 }
 
-double PanelPipeline::scan_top(int col_lo, int col_hi, const PixelRule& rule) const {
+void PanelPipeline::filter_rows(Scan& scan, int row) {
+  Strip& s = scan.strip;
+  while (row < s.filtered_from && s.filtered_from > 0) {  // the next chunk up
+    const int from = std::max(0, s.filtered_from - kChunkRows);
+    const Region r = region(cv::Rect(s.cols.x, from, s.cols.width, s.filtered_from - from));
+    scan.regions.need(r.source);
+    filter_region(scan.bgr, r);
+    s.filtered_from = from;
+  }
+}
+
+double PanelPipeline::scan_top(int col_lo, int col_hi, const PixelRule& rule, Scan& scan) {
   // Up from the bottom row of the top half while the mean colour of the strip still satisfies the rule.
   int top = filtered_.rows;
   for (int v = filtered_.rows - 1; v >= 0; --v) {
+    filter_rows(scan, v);
     const cv::Vec3d m = row_mean(v, col_lo, col_hi);
     if (!rule.holds_mean(m[0], m[1], m[2])) break;
     top = v;
@@ -224,6 +228,7 @@ double PanelPipeline::scan_top(int col_lo, int col_hi, const PixelRule& rule) co
   if (top < 3) return top;  // reaches the top of the image: clipped there
   // Sub-pixel edge: each row near the edge is a mix of the panel's colour (below) and what is above it
   // (a black strip or the wall); the panel's share of rows top-2..top+1 adds up to its length in them.
+  filter_rows(scan, top - 3);
   const cv::Vec3d above = row_mean(top - 3, col_lo, col_hi);
   cv::Vec3d panel(0.0, 0.0, 0.0);
   int n = 0;
@@ -245,12 +250,6 @@ const std::vector<PanelDetection>& PanelPipeline::detect(const cv::Mat& bgr) {
     void need(const cv::Rect&) override {}
   } whole;
   return detect(bgr, whole);
-}
-
-void PanelPipeline::filter_strips(const cv::Mat& bgr, FrameRegions& regions, const cv::Rect& top) {
-  const Region r = region(top);
-  regions.need(r.source);
-  filter_region(bgr, r);
 }
 
 const std::vector<PanelDetection>& PanelPipeline::detect(const cv::Mat& bgr, FrameRegions& regions) {
@@ -276,19 +275,18 @@ const std::vector<PanelDetection>& PanelPipeline::detect(const cv::Mat& bgr, Fra
     const int strip = std::min(config_.strip_width_px, width - 2 * inset);
     const int lo = d.left_px + inset;
     const int hi = d.right_px - inset;
-    // Each end's strip, or one region for both when they are close; at least kMinRegionWidth wide.
+    // Each end's strip, or one for both when they are close; at least kMinRegionWidth wide.
     auto wide = [&](int x0, int x1) {
       const int grow = std::max(kMinRegionWidth - (x1 - x0), 0);
-      return cv::Rect(x0 - grow / 2, 0, x1 - x0 + grow, horizon_) & cv::Rect(0, 0, size_.width, horizon_);
+      return Strip{cv::Rect(x0 - grow / 2, 0, x1 - x0 + grow, horizon_) & cv::Rect(0, 0, size_.width, horizon_), horizon_};
     };
-    if (hi - lo <= 2 * kMinRegionWidth) {
-      filter_strips(bgr, regions, wide(lo, hi));
-    } else {
-      filter_strips(bgr, regions, wide(lo, lo + strip));
-      filter_strips(bgr, regions, wide(hi - strip, hi));
-    }
-    const double top_left = scan_top(lo, lo + strip, rule);
-    const double top_right = scan_top(hi - strip, hi, rule);
+    Strip left_strip = hi - lo <= 2 * kMinRegionWidth ? wide(lo, hi) : wide(lo, lo + strip);
+    Strip right_strip = hi - lo <= 2 * kMinRegionWidth ? left_strip : wide(hi - strip, hi);
+    Strip& right_end = hi - lo <= 2 * kMinRegionWidth ? left_strip : right_strip;
+    Scan left_scan{bgr, regions, left_strip};
+    const double top_left = scan_top(lo, lo + strip, rule, left_scan);
+    Scan right_scan{bgr, regions, right_end};
+    const double top_right = scan_top(hi - strip, hi, rule, right_scan);
     const double centre_left = lo + 0.5 * strip;
     const double centre_right = hi - 0.5 * strip;
     double top = std::min(top_left, top_right);

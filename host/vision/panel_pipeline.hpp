@@ -65,12 +65,22 @@ class PanelPipeline {
   // The filtered pixels of `top` exact (as if the whole top half were filtered), read through a margin.
   [[nodiscard]] Region region(const cv::Rect& top) const;
   void filter_region(const cv::Mat& bgr, const Region& r);
-  void filter_strips(const cv::Mat& bgr, FrameRegions& regions, const cv::Rect& top);
+  struct Strip {  // columns of the top half filtered on demand, from the horizon up
+    cv::Rect cols;
+    int filtered_from = 0;  // rows [filtered_from, horizon) are filtered
+  };
+  struct Scan {
+    const cv::Mat& bgr;
+    FrameRegions& regions;
+    Strip& strip;
+  };
+  void filter_rows(Scan& scan, int row);
   void label_rows(const cv::Mat& filtered, cv::Mat& hsv, cv::Mat& labels, int row_lo, int row_hi) const;
   void find_sides();
   [[nodiscard]] cv::Vec3d row_mean(int row, int col_lo, int col_hi) const;
   // The top edge (pixel edges, sub-pixel) of the panel in the columns [col_lo, col_hi).
-  [[nodiscard]] double scan_top(int col_lo, int col_hi, const PixelRule& rule) const;
+  // Filters the strip's rows as the scan reaches them.
+  [[nodiscard]] double scan_top(int col_lo, int col_hi, const PixelRule& rule, Scan& scan);
 
   VisionConfig config_;
   CameraCalibration calibration_;
@@ -81,8 +91,7 @@ class PanelPipeline {
   std::array<PixelRule, kPanelColours> rules_{};
   cv::Mat map_top_xy_, map_top_frac_;  // remap for the top half only
   cv::Mat map_full_xy_, map_full_frac_;
-  std::vector<int> source_col_lo_, source_col_hi_;  // per top-half column: the frame columns its remap reads
-  std::vector<int> source_row_lo_, source_row_hi_;  // per top-half row: the frame rows
+  cv::Mat map_top_float_;  // the top half's remap in frame pixels (CV_32FC2): what a region reads of the frame
   cv::Mat top_, filtered_, scratch_a_, scratch_b_, padded_, hsv_, labels_;
   std::vector<int> column_label_;
   std::vector<PanelDetection> panels_;

@@ -39,7 +39,11 @@ void RenderedCameraRobot::perceive(Eigen::VectorXf& out) {
 std::vector<cv::Mat> RenderedCameraRobot::annotated_frames() const {
   std::vector<cv::Mat> out;
   for (std::size_t c = 0; c < pipelines_.size(); ++c) {
-    if (!frame_[c].empty()) out.push_back(vision::draw_overlay(pipelines_[c], frame_[c], found_[c]));
+    if (frame_[c].empty()) continue;
+    // What the pipeline read, on black.
+    cv::Mat shown(frame_[c].size(), frame_[c].type(), cv::Scalar(0, 0, 0));
+    for (const cv::Rect& r : renderer_.drawn(static_cast<int>(c))) frame_[c](r).copyTo(shown(r));
+    out.push_back(vision::draw_overlay(pipelines_[c], shown, found_[c]));
   }
   return out;
 }

@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <opencv2/core/hal/intrin.hpp>
 #include <opencv2/imgproc.hpp>
 #include <string>
 
@@ -48,7 +49,7 @@ struct Renderer::CameraData {
     float sign = 1.0f;
     cv::Mat out;                     // a header on the caller's image
     std::vector<std::uint8_t> cast;  // per canvas column: cast this frame
-    std::vector<cv::Rect> drawn;     // regions drawn this frame (blackened again by the next start_frame)
+    std::vector<cv::Rect> drawn;     // regions drawn this frame
   } frame;
 
   CameraData(const Camera& c, const Lens& l) : camera(c), lens(c, l) {}
@@ -68,6 +69,33 @@ namespace {
 
 constexpr int kCanvasMargin = 3;
 constexpr int kNoiseMargin = 64;  // the noise field is this much larger than the image: 64 x 64 offsets
+
+// The noisy sensor's row, 16 bytes at a time, with the scalar loop's operations in its order (bit-identical):
+// returns how many bytes it did.
+int sensor_row_simd(const std::uint8_t* in, const float* g, const std::int16_t* nz, float sign, std::uint8_t* o, int n) {
+  const cv::v_float32x4 vsign = cv::v_setall_f32(sign);
+  const cv::v_float32x4 half = cv::v_setall_f32(0.5f);
+  const cv::v_float32x4 lo = cv::v_setzero_f32();
+  const cv::v_float32x4 hi = cv::v_setall_f32(255.0f);
+  int k = 0;
+  for (; k + 16 <= n; k += 16) {
+    cv::v_uint16x8 p0, p1;
+    cv::v_expand(cv::v_load(in + k), p0, p1);
+    cv::v_uint32x4 q[4];
+    cv::v_expand(p0, q[0], q[1]);
+    cv::v_expand(p1, q[2], q[3]);
+    cv::v_int32x4 z[4];
+    cv::v_expand(cv::v_load(nz + k), z[0], z[1]);
+    cv::v_expand(cv::v_load(nz + k + 8), z[2], z[3]);
+    cv::v_int32x4 out[4];
+    for (int j = 0; j < 4; ++j) {
+      const cv::v_float32x4 value = cv::v_cvt_f32(cv::v_reinterpret_as_s32(q[j])) * cv::v_load(g + k + 4 * j) + vsign * cv::v_cvt_f32(z[j]);
+      out[j] = cv::v_trunc(cv::v_min(cv::v_max(value + half, lo), hi));
+    }
+    cv::v_store(o + k, cv::v_pack_u(cv::v_pack(out[0], out[1]), cv::v_pack(out[2], out[3])));
+  }
+  return k;
+}
 
 std::array<float, 3> bgr(const Rgb& c) {
   return {static_cast<float>(c.b), static_cast<float>(c.g), static_cast<float>(c.r)};
@@ -346,8 +374,11 @@ void Renderer::render_columns(CameraData& cam, int col_lo, int col_hi) {
 void Renderer::render(const Pose& pose, int camera, const Lighting& lighting, Rng& noise, cv::Mat& out, int rows) {
   start_frame(pose, camera, lighting, noise, out, rows);
   const CameraData& cam = *cameras_.at(static_cast<std::size_t>(camera));
-  draw_region(camera, cv::Rect(0, 0, cam.lens.image_size().width, cam.frame.rows));
+  draw_region(camera, cv::Rect(0, 0, out.cols, cam.frame.rows));
+  if (cam.frame.rows < out.rows) out.rowRange(cam.frame.rows, out.rows).setTo(cv::Scalar(0, 0, 0));
 }
+
+const std::vector<cv::Rect>& Renderer::drawn(int camera) const { return cameras_.at(static_cast<std::size_t>(camera))->frame.drawn; }
 
 void Renderer::start_frame(const Pose& pose, int camera, const Lighting& lighting, Rng& noise, cv::Mat& out, int rows) {
   CameraData& cam = *cameras_.at(static_cast<std::size_t>(camera));
@@ -372,14 +403,7 @@ void Renderer::start_frame(const Pose& pose, int camera, const Lighting& lightin
     fr.dy = noise.below(kNoiseMargin);
     fr.sign = noise.uniform() < 0.5 ? -1.0f : 1.0f;
   }
-  // Black where nothing is drawn: only what the last frame drew, when it is the same image.
-  const bool same_image = out.data != nullptr && out.data == fr.out.data && out.size() == size && out.type() == CV_8UC3;
-  if (same_image) {
-    for (const cv::Rect& r : fr.drawn) out(r).setTo(cv::Scalar(0, 0, 0));
-  } else {
-    out.create(size, CV_8UC3);
-    out.setTo(cv::Scalar(0, 0, 0));
-  }
+  out.create(size, CV_8UC3);
   fr.out = out;
   fr.drawn.clear();
   fr.cast.assign(static_cast<std::size_t>(cam.canvas_size.width), 0);
@@ -419,10 +443,11 @@ void Renderer::draw_region(int camera, const cv::Rect& region) {
             cv::Scalar(bg.b, bg.g, bg.r));
   const cv::Mat* sensor = &cam.warped;
   if (blur) {
-    // A region inside the image reads the lens image's neighbours outside `grown` (stale): only the outer
-    // `reach` pixels of `grown` see them, and those are not kept.
+    // Isolated: the region's own edge is reflected, which only the outer `reach` pixels of `grown` see (not
+    // kept); and OpenCV blurs an 8-bit image in its bit-exact fixed point only when it reads nothing outside
+    // it (a submatrix otherwise goes through floats, 1-2 levels off), so every region matches the whole image.
     cv::Mat blurred = cam.blurred(grown);
-    cv::GaussianBlur(warped, blurred, cv::Size(0, 0), params_.blur_sigma_px);
+    cv::GaussianBlur(warped, blurred, cv::Size(0, 0), params_.blur_sigma_px, 0.0, cv::BORDER_REFLECT_101 | cv::BORDER_ISOLATED);
     sensor = &cam.blurred;
   }
   fr.drawn.push_back(r);
@@ -446,7 +471,8 @@ void Renderer::draw_region(int camera, const cv::Rect& region) {
     if (fr.noisy) {
       const std::int16_t* nz = cam.noise.ptr<std::int16_t>(v + fr.dy) + 3 * (fr.dx + r.x);
       const float sign = fr.sign;
-      for (int k = 0; k < n; ++k) {
+      const int done = sensor_row_simd(in, g, nz, sign, o, n);
+      for (int k = done; k < n; ++k) {
         const float value = static_cast<float>(in[k]) * g[k] + sign * static_cast<float>(nz[k]);
         o[k] = static_cast<std::uint8_t>(std::clamp(value + 0.5f, 0.0f, 255.0f));
       }

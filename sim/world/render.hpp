@@ -59,11 +59,14 @@ class Renderer {
   // of the top half needs, at about half the cost.
   void render(const Pose& pose, int camera, const Lighting& lighting, Rng& noise, cv::Mat& bgr, int rows = 0);
   // The same image drawn piecewise, for a consumer that reads only parts of it (vision::FrameRegions):
-  // start_frame() draws from `noise` what render() draws and blackens bgr; each draw_region() then fills the
-  // pixels of a rectangle exactly as render() fills them (the canvas columns it needs are cast once a frame).
-  // bgr must stay the same Mat until the next start_frame() of that camera.
+  // start_frame() draws from `noise` what render() draws; each draw_region() then fills the pixels of a
+  // rectangle exactly as render() fills them (the canvas columns it needs are cast once a frame). Pixels
+  // outside the regions drawn keep whatever bgr held. bgr must stay the same Mat until the next start_frame()
+  // of that camera.
   void start_frame(const Pose& pose, int camera, const Lighting& lighting, Rng& noise, cv::Mat& bgr, int rows = 0);
   void draw_region(int camera, const cv::Rect& region);
+  // The regions drawn since the camera's last start_frame() (they may overlap).
+  [[nodiscard]] const std::vector<cv::Rect>& drawn(int camera) const;
   // Every panel visible in that image, left to right in the undistorted image.
   [[nodiscard]] std::vector<PanelTruth> truth(const Pose& pose, int camera) const;
 

@@ -105,6 +105,23 @@ TEST(Render, same_seed_same_image_and_noise_changes_it) {
   EXPECT_GT(cv::norm(a, c, cv::NORM_L1), 0.0);
 }
 
+TEST(Render, regions_drawn_on_demand_equal_the_whole_image_there) {
+  const Scenario s = lab();
+  Renderer whole(s), parts(s);
+  const std::vector<cv::Rect> regions{{0, 230, 640, 12}, {5, 0, 9, 120}, {300, 40, 30, 200}, {620, 100, 20, 142}, {310, 50, 4, 4}};
+  cv::Mat full, piece;
+  for (const Pose pose : {Pose{4.0, 3.0, 2.0}, Pose{1.3, 1.3, 0.8}}) {
+    for (int c = 0; c < 2; ++c) {
+      Rng r1(9), r2(9);
+      whole.render(pose, c, draw_lighting(s.render, r1), r1, full, 242);
+      parts.start_frame(pose, c, draw_lighting(s.render, r2), r2, piece, 242);
+      for (const cv::Rect& r : regions) parts.draw_region(c, r);
+      for (const cv::Rect& r : regions) EXPECT_EQ(cv::norm(full(r), piece(r), cv::NORM_INF), 0.0) << r;
+      EXPECT_GT(cv::norm(full(regions[0]), cv::NORM_L1), 0.0);  // something was drawn
+    }
+  }
+}
+
 TEST(Render, the_lens_round_trip_is_exact) {
   const Scenario s = lab();
   const LensModel lens(s.cameras[0], s.render.lens);

@@ -28,6 +28,7 @@ struct Renderer::CameraData {
   double x_min = 0.0, x_max = 0.0, y_min = 0.0, y_max = 0.0;  // normalised extent of the canvas
   cv::Size canvas_size;
   cv::Mat map_xy;  // canvas -> image remap, fixed point
+  cv::Mat map_float;  // the same in floats (CV_32FC2): which canvas pixels a region of the image reads
   cv::Mat map_frac;
   cv::Mat vignette;  // CV_32F gain per image pixel
   cv::Mat canvas;
@@ -35,7 +36,6 @@ struct Renderer::CameraData {
   cv::Mat blurred;  // the same, blurred
   cv::Mat noise;  // CV_16SC3, a Gaussian field a little larger than the image, scaled by the noise sigma
   std::vector<int> canvas_rows_for;  // canvas rows needed to render the first r image rows
-  std::vector<int> canvas_col_lo, canvas_col_hi;  // per image column: the canvas columns its remap reads
   std::vector<float> row_gain;
 
   struct Frame {  // the frame being drawn (start_frame)
@@ -48,7 +48,7 @@ struct Renderer::CameraData {
     int dx = 0, dy = 0;
     float sign = 1.0f;
     cv::Mat out;                     // a header on the caller's image
-    std::vector<std::uint8_t> cast;  // per canvas column: cast this frame
+    std::vector<int> cast_lo, cast_hi;  // per canvas column: the rows [lo, hi) cast this frame
     std::vector<cv::Rect> drawn;     // regions drawn this frame
   } frame;
 
@@ -118,9 +118,10 @@ struct Column {
     colour[static_cast<std::size_t>(n)] = c;
     ++n;
   }
-  // Writes the column into the canvas with exact coverage at the boundary pixels.
-  // The canvas is stored transposed (one canvas column per Mat row), so a column is contiguous.
-  void write(cv::Mat& canvas_t, int col, int rows) const {
+  // Writes rows [row_lo, row_hi) of the column into the canvas with exact coverage at the boundary pixels; a
+  // pixel's value depends only on the segments, not on which rows are written. The canvas is stored transposed
+  // (one canvas column per Mat row), so a column is contiguous.
+  void write(cv::Mat& canvas_t, int col, int rows, int row_lo, int row_hi) const {
     std::uint8_t* base = canvas_t.ptr<std::uint8_t>(col);
     auto put = [&](int r, const std::array<float, 3>& c) {
       std::uint8_t* px = base + 3 * r;
@@ -132,14 +133,15 @@ struct Column {
       const double lo = std::max(bounds(j), -0.5);
       const double hi = std::min(bounds(j + 1), rows - 0.5);
       if (!(hi > lo)) continue;
-      const int r0 = static_cast<int>(std::ceil(lo + 0.5));
-      const int r1 = static_cast<int>(std::floor(hi - 0.5));
+      const int r0 = std::max(static_cast<int>(std::ceil(lo + 0.5)), row_lo);
+      const int r1 = std::min(static_cast<int>(std::floor(hi - 0.5)), row_hi - 1);
       for (int r = r0; r <= r1; ++r) put(r, colour[static_cast<std::size_t>(j)]);
     }
     for (int j = 1; j < n; ++j) {
       const double b = bounds(j);
       if (!(b > -0.5 && b < rows - 0.5)) continue;
       const int r = static_cast<int>(std::floor(b + 0.5));
+      if (r < row_lo || r >= row_hi) continue;
       const double top = r - 0.5;
       const double bottom = r + 0.5;
       std::array<float, 3> mix{0.0f, 0.0f, 0.0f};
@@ -213,18 +215,7 @@ void Renderer::CameraData::build_remap() {
     }
   }
   cv::convertMaps(map, cv::noArray(), map_xy, map_frac, CV_16SC2);
-  // Bilinear reads floor and floor + 1 of the (transposed) canvas row; a column more each side for safety.
-  canvas_col_lo.assign(static_cast<std::size_t>(size.width), canvas_size.width);
-  canvas_col_hi.assign(static_cast<std::size_t>(size.width), 0);
-  for (int v = 0; v < size.height; ++v) {
-    const auto* row = map.ptr<cv::Vec2f>(v);
-    for (int u = 0; u < size.width; ++u) {
-      const int c = static_cast<int>(std::floor(row[u][1]));
-      const auto su = static_cast<std::size_t>(u);
-      canvas_col_lo[su] = std::min(canvas_col_lo[su], std::clamp(c - 1, 0, canvas_size.width));
-      canvas_col_hi[su] = std::max(canvas_col_hi[su], std::clamp(c + 3, 0, canvas_size.width));
-    }
-  }
+  map_float = map;
   canvas_rows_for.assign(static_cast<std::size_t>(size.height) + 1, 0);
   int need = 0;
   for (int v = 0; v < size.height; ++v) {
@@ -295,7 +286,8 @@ Renderer::~Renderer() = default;
 
 const LensModel& Renderer::lens(int camera) const { return cameras_.at(static_cast<std::size_t>(camera))->lens; }
 
-void Renderer::render_columns(CameraData& cam, int col_lo, int col_hi) {
+void Renderer::render_columns(CameraData& cam, int col_lo, int col_hi, int row_lo, int row_hi) {
+  if (row_hi <= row_lo) return;
   const Vec2 fwd = cam.frame.fwd;
   const Vec2 right = cam.frame.right;
   const Vec2 p = cam.frame.p;
@@ -315,6 +307,9 @@ void Renderer::render_columns(CameraData& cam, int col_lo, int col_hi) {
   auto row_of = [&](double height_m, double z) { return f * (cam_h - height_m) / z + cam.origin_y; };
   Column col;
   for (int i = col_lo; i < col_hi; ++i) {
+    int& cast_lo = cam.frame.cast_lo[static_cast<std::size_t>(i)];
+    int& cast_hi = cam.frame.cast_hi[static_cast<std::size_t>(i)];
+    if (cast_hi > cast_lo && cast_lo <= row_lo && cast_hi >= row_hi) continue;  // cast already
     const double xn = (i - cam.origin_x) / f;
     const Vec2 d = fwd + xn * right;  // forward component 1: the ray parameter is the depth
     double z = std::numeric_limits<double>::infinity();
@@ -367,7 +362,16 @@ void Renderer::render_columns(CameraData& cam, int col_lo, int col_hi) {
         }
       }
     }
-    col.write(cam.canvas, i, canvas_rows);
+    if (cast_hi <= cast_lo) {
+      col.write(cam.canvas, i, canvas_rows, row_lo, row_hi);
+      cast_lo = row_lo;
+      cast_hi = row_hi;
+    } else {  // the rows missing above and below what is cast (its hull: a gap between is cast too)
+      if (row_lo < cast_lo) col.write(cam.canvas, i, canvas_rows, row_lo, cast_lo);
+      if (row_hi > cast_hi) col.write(cam.canvas, i, canvas_rows, cast_hi, row_hi);
+      cast_lo = std::min(cast_lo, row_lo);
+      cast_hi = std::max(cast_hi, row_hi);
+    }
   }
 }
 
@@ -406,7 +410,8 @@ void Renderer::start_frame(const Pose& pose, int camera, const Lighting& lightin
   out.create(size, CV_8UC3);
   fr.out = out;
   fr.drawn.clear();
-  fr.cast.assign(static_cast<std::size_t>(cam.canvas_size.width), 0);
+  fr.cast_lo.assign(static_cast<std::size_t>(cam.canvas_size.width), 0);
+  fr.cast_hi.assign(static_cast<std::size_t>(cam.canvas_size.width), 0);
   cam.warped.create(fr.rows, size.width, CV_8UC3);
   if (params_.blur_sigma_px > 0.0) cam.blurred.create(fr.rows, size.width, CV_8UC3);
 }
@@ -422,21 +427,23 @@ void Renderer::draw_region(int camera, const cv::Rect& region) {
   const bool blur = params_.blur_sigma_px > 0.0;
   const int reach = blur ? (cvRound(params_.blur_sigma_px * 3 * 2 + 1) | 1) / 2 : 0;
   const cv::Rect grown = cv::Rect(r.x - reach, r.y - reach, r.width + 2 * reach, r.height + 2 * reach) & image;
-  int c0 = cam.canvas_size.width, c1 = 0;
-  for (int u = grown.x; u < grown.x + grown.width; ++u) {
-    c0 = std::min(c0, cam.canvas_col_lo[static_cast<std::size_t>(u)]);
-    c1 = std::max(c1, cam.canvas_col_hi[static_cast<std::size_t>(u)]);
-  }
-  for (int i = c0; i < c1;) {  // cast the columns not cast yet, run by run
-    if (fr.cast[static_cast<std::size_t>(i)] != 0) {
-      ++i;
-      continue;
+  // The canvas pixels the remap reads for it (bilinear: floor and floor + 1; a pixel more each side), cast
+  // where this frame has not cast them yet. The canvas is transposed: a map's x is a canvas row.
+  float x_lo = std::numeric_limits<float>::infinity(), x_hi = -x_lo, y_lo = x_lo, y_hi = -x_lo;
+  for (int v = grown.y; v < grown.y + grown.height; ++v) {
+    const auto* m = cam.map_float.ptr<cv::Vec2f>(v);
+    for (int u = grown.x; u < grown.x + grown.width; ++u) {
+      x_lo = std::min(x_lo, m[u][0]);
+      x_hi = std::max(x_hi, m[u][0]);
+      y_lo = std::min(y_lo, m[u][1]);
+      y_hi = std::max(y_hi, m[u][1]);
     }
-    int j = i;
-    while (j < c1 && fr.cast[static_cast<std::size_t>(j)] == 0) fr.cast[static_cast<std::size_t>(j++)] = 1;
-    render_columns(cam, i, j);
-    i = j;
   }
+  const int c0 = std::clamp(static_cast<int>(std::floor(y_lo)) - 1, 0, cam.canvas_size.width);
+  const int c1 = std::clamp(static_cast<int>(std::floor(y_hi)) + 3, c0, cam.canvas_size.width);
+  const int q0 = std::clamp(static_cast<int>(std::floor(x_lo)) - 1, 0, fr.canvas_rows);
+  const int q1 = std::clamp(static_cast<int>(std::floor(x_hi)) + 3, q0, fr.canvas_rows);
+  render_columns(cam, c0, c1, q0, q1);
   const auto bg = params_.background_rgb;
   cv::Mat warped = cam.warped(grown);
   cv::remap(cam.canvas, warped, cam.map_xy(grown), cam.map_frac(grown), cv::INTER_LINEAR, cv::BORDER_CONSTANT,

@@ -81,7 +81,8 @@ class Renderer {
     Vec2 unit;
     std::vector<PanelOnWall> panels;
   };
-  void render_columns(CameraData& cam, int col_lo, int col_hi);
+  // Casts canvas columns [col_lo, col_hi), rows [row_lo, row_hi), where the frame has not cast them yet.
+  void render_columns(CameraData& cam, int col_lo, int col_hi, int row_lo, int row_hi);
 
   Scenario scenario_;
   RenderParams params_;

@@ -111,9 +111,11 @@ void BM_RenderOnDemandAndSegmentPair(benchmark::State& state) {
     world::Renderer* renderer = nullptr;
     int camera = 0;
     std::int64_t pixels = 0;
+    std::int64_t regions = 0;
     void need(const cv::Rect& r) override {
       renderer->draw_region(camera, r);
       pixels += r.area();
+      ++regions;
     }
   } draw;
   draw.renderer = &p.renderer;
@@ -134,6 +136,7 @@ void BM_RenderOnDemandAndSegmentPair(benchmark::State& state) {
   }
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
   state.counters["px_per_frame"] = static_cast<double>(draw.pixels) / (2.0 * static_cast<double>(state.iterations()));
+  state.counters["regions_per_frame"] = static_cast<double>(draw.regions) / (2.0 * static_cast<double>(state.iterations()));
 }
 BENCHMARK(BM_RenderOnDemandAndSegmentPair)->Unit(benchmark::kMillisecond);
 

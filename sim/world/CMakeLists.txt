@@ -12,7 +12,6 @@ wmaze_warnings(wmaze_world)
 # wmaze_render: the cameras as rendered RGB images (OpenCV), with ground truth per panel.
 add_library(wmaze_render
   render_lens.cpp
-  render_blur.cpp
   render.cpp
   render_chessboard.cpp)
 target_include_directories(wmaze_render PUBLIC ${PROJECT_SOURCE_DIR})

@@ -251,7 +251,6 @@ void Renderer::CameraData::build_vignette(double vignetting) {
 }
 
 Renderer::Renderer(const Scenario& scenario) : scenario_(scenario), params_(scenario.render), finder_(scenario_) {
-  if (params_.blur_sigma_px > 0.0) blur_.emplace(params_.blur_sigma_px);
   for (std::size_t w = 0; w < scenario_.walls.size(); ++w) {
     const Wall& wall = scenario_.walls[w];
     WallPanels wp;
@@ -425,8 +424,8 @@ void Renderer::draw_region(int camera, const cv::Rect& region) {
   const cv::Rect r = region & image;
   if (r.empty()) return;
   // The blur reads this far: the pixels of r are exact when the lens image is exact on r grown by it.
-  const bool blur = blur_.has_value();
-  const int reach = blur ? blur_->reach() : 0;
+  const bool blur = params_.blur_sigma_px > 0.0;
+  const int reach = blur ? (cvRound(params_.blur_sigma_px * 3 * 2 + 1) | 1) / 2 : 0;
   const cv::Rect grown = cv::Rect(r.x - reach, r.y - reach, r.width + 2 * reach, r.height + 2 * reach) & image;
   // The canvas pixels the remap reads for it (bilinear: floor and floor + 1; a pixel more each side), cast
   // where this frame has not cast them yet. The canvas is transposed: a map's x is a canvas row.
@@ -455,7 +454,7 @@ void Renderer::draw_region(int camera, const cv::Rect& region) {
     // kept); and OpenCV blurs an 8-bit image in its bit-exact fixed point only when it reads nothing outside
     // it (a submatrix otherwise goes through floats, 1-2 levels off), so every region matches the whole image.
     cv::Mat blurred = cam.blurred(grown);
-    blur_->apply(warped, blurred);
+    cv::GaussianBlur(warped, blurred, cv::Size(0, 0), params_.blur_sigma_px, 0.0, cv::BORDER_REFLECT_101 | cv::BORDER_ISOLATED);
     sensor = &cam.blurred;
   }
   fr.drawn.push_back(r);

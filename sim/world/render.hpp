@@ -2,13 +2,11 @@
 #pragma once
 
 #include <memory>
-#include <optional>
 #include <opencv2/core.hpp>
 #include <vector>
 
 #include "blob_finder.hpp"
 #include "geometry.hpp"
-#include "render_blur.hpp"
 #include "render_lens.hpp"
 #include "rng.hpp"
 #include "scenario.hpp"
@@ -91,7 +89,6 @@ class Renderer {
   BlobFinder finder_;
   std::vector<WallPanels> walls_;
   std::vector<std::unique_ptr<CameraData>> cameras_;
-  std::optional<GaussianBlur8> blur_;  // when the scenario blurs
 };
 
 }  // namespace wmaze::world

@@ -105,21 +105,6 @@ TEST(Render, same_seed_same_image_and_noise_changes_it) {
   EXPECT_GT(cv::norm(a, c, cv::NORM_L1), 0.0);
 }
 
-TEST(Render, the_blur_gives_opencvs_bytes_and_the_labs_runs_its_own_loops) {
-  EXPECT_TRUE(GaussianBlur8(lab().render.blur_sigma_px).own_loops());
-  for (const double sigma : {0.7, 1.3}) {  // 1.3: OpenCV's kernel is not the rounded Gaussian, OpenCV blurs
-    GaussianBlur8 blur(sigma);
-    cv::RNG rng(4);
-    for (const cv::Size size : {cv::Size(640, 242), cv::Size(21, 44), cv::Size(2, 7)}) {
-      cv::Mat src(size, CV_8UC3), ours(size, CV_8UC3), theirs;
-      rng.fill(src, cv::RNG::UNIFORM, 0, 256);
-      blur.apply(src, ours);
-      cv::GaussianBlur(src, theirs, cv::Size(0, 0), sigma, 0.0, cv::BORDER_REFLECT_101 | cv::BORDER_ISOLATED);
-      EXPECT_EQ(cv::norm(ours, theirs, cv::NORM_INF), 0.0) << sigma << " " << size;
-    }
-  }
-}
-
 TEST(Render, regions_drawn_on_demand_equal_the_whole_image_there) {
   const Scenario s = lab();
   Renderer whole(s), parts(s);

@@ -15,7 +15,8 @@ namespace wmaze::vision {
 
 namespace {
 constexpr int kMinRegionWidth = 8;  // px: 24 bytes a row, so the median runs 16 bytes at a time
-constexpr int kChunkRows = 32;      // a strip is filtered this many rows at a time, bottom up, as far as its scan reads
+constexpr int kChunkRows = 64;      // a strip is filtered this many rows at a time, bottom up, as far as its scan reads
+constexpr int kOneStripPx = 64;     // a panel at most this wide has one strip for both its ends (fewer, larger regions)
 }  // namespace
 
 PanelPipeline::PanelPipeline(const VisionConfig& config, const CameraCalibration& calibration)
@@ -275,14 +276,14 @@ const std::vector<PanelDetection>& PanelPipeline::detect(const cv::Mat& bgr, Fra
     const int strip = std::min(config_.strip_width_px, width - 2 * inset);
     const int lo = d.left_px + inset;
     const int hi = d.right_px - inset;
-    // Each end's strip, or one for both when they are close; at least kMinRegionWidth wide.
+    // Each end's strip, or one for both ends of a narrow panel; at least kMinRegionWidth wide.
     auto wide = [&](int x0, int x1) {
       const int grow = std::max(kMinRegionWidth - (x1 - x0), 0);
       return Strip{cv::Rect(x0 - grow / 2, 0, x1 - x0 + grow, horizon_) & cv::Rect(0, 0, size_.width, horizon_), horizon_};
     };
-    Strip left_strip = hi - lo <= 2 * kMinRegionWidth ? wide(lo, hi) : wide(lo, lo + strip);
-    Strip right_strip = hi - lo <= 2 * kMinRegionWidth ? left_strip : wide(hi - strip, hi);
-    Strip& right_end = hi - lo <= 2 * kMinRegionWidth ? left_strip : right_strip;
+    Strip left_strip = hi - lo <= kOneStripPx ? wide(lo, hi) : wide(lo, lo + strip);
+    Strip right_strip = hi - lo <= kOneStripPx ? left_strip : wide(hi - strip, hi);
+    Strip& right_end = hi - lo <= kOneStripPx ? left_strip : right_strip;
     Scan left_scan{bgr, regions, left_strip};
     const double top_left = scan_top(lo, lo + strip, rule, left_scan);
     Scan right_scan{bgr, regions, right_end};

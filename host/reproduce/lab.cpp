@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <opencv2/core.hpp>
 
 #include "experiment/results.hpp"
 #include "run/journal.hpp"
@@ -74,6 +75,10 @@ nlohmann::json lab_identity(const RunOptions& o, const Prepared& p, const std::s
 ExperimentCell rendered_cell(const RunOptions& o, const Prepared& p, bool single_corner,
                              const vision::VisionConfig& vcfg, const std::string& vision_text) {
   const world::Scenario& s = p.scenario.scenario;
+  // OpenCV's own thread pool off, before any trial thread starts: a rendered robot's calls are regions of a
+  // few thousand pixels, whose hand-off to the pool costs more than it saves (4.9 s wall and 7.4 s CPU for a
+  // lab-four-corner trial with it, 4.1 s and 4.1 s without), and the trials already run one per thread.
+  cv::setNumThreads(1);
   ExperimentCell c{lab_config(o, p, single_corner),
                    [&s, &vcfg, seed = o.seed](int trial) -> std::unique_ptr<experiment::Robot> {
                      return std::make_unique<RenderedCameraRobot>(

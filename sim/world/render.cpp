@@ -56,8 +56,12 @@ struct Renderer::CameraData {
 
   // The canvas must hold every ray the distorted image sees: undistort the image's outer border.
   void fit_canvas();
-  // The canvas -> image remap (fixed point) and how many canvas rows the first r image rows read.
-  void build_remap();
+  // The canvas -> image remap (fixed point) and how many canvas rows the first r image rows read, made for
+  // the first `rows` image rows when a frame first needs them (a robot that renders only the top rows never
+  // pays for the rest: undistorting a pixel takes up to 50 iterations).
+  void allocate_remap();
+  void build_remap(int rows);
+  int remap_rows = 0;
   // One Gaussian field per camera, drawn once from a fixed seed; each frame reads it at an offset and a sign drawn
   // from the caller's stream. Spatially white; successive frames see shifted copies, which the pipeline (one frame
   // at a time) cannot tell from fresh draws, at a fraction of the cost.
@@ -196,33 +200,43 @@ void Renderer::CameraData::fit_canvas() {
   y_max = (canvas_size.height - 1 - origin_y) / f;
 }
 
-void Renderer::CameraData::build_remap() {
+void Renderer::CameraData::allocate_remap() {
+  const cv::Size size = lens.image_size();
+  map_float.create(size, CV_32FC2);
+  map_xy.create(size, CV_16SC2);
+  map_frac.create(size, CV_16UC1);
+  canvas_rows_for.assign(static_cast<std::size_t>(size.height) + 1, 0);
+  remap_rows = 0;
+}
+
+void Renderer::CameraData::build_remap(int rows) {
+  if (rows <= remap_rows) return;
   const cv::Size size = lens.image_size();
   const double f = focal_px;
   std::vector<cv::Point2d> pixels;
-  pixels.reserve(static_cast<std::size_t>(size.area()));
-  for (int v = 0; v < size.height; ++v) {
+  pixels.reserve(static_cast<std::size_t>((rows - remap_rows) * size.width));
+  for (int v = remap_rows; v < rows; ++v) {
     for (int u = 0; u < size.width; ++u) pixels.push_back({static_cast<double>(u), static_cast<double>(v)});
   }
-  const std::vector<cv::Point2d> normalised = lens.undistort(pixels);
-  cv::Mat map(size, CV_32FC2);
-  for (int v = 0; v < size.height; ++v) {
-    auto* row = map.ptr<cv::Vec2f>(v);
+  const std::vector<cv::Point2d> normalised = lens.undistort(pixels);  // point by point: the same in any batch
+  for (int v = remap_rows; v < rows; ++v) {
+    auto* row = map_float.ptr<cv::Vec2f>(v);
     for (int u = 0; u < size.width; ++u) {
-      const cv::Point2d& n = normalised[static_cast<std::size_t>(v * size.width + u)];
+      const cv::Point2d& n = normalised[static_cast<std::size_t>((v - remap_rows) * size.width + u)];
       // Swapped: the canvas is stored transposed.
       row[u] = cv::Vec2f(static_cast<float>(f * n.y + origin_y), static_cast<float>(f * n.x + origin_x));
     }
   }
-  cv::convertMaps(map, cv::noArray(), map_xy, map_frac, CV_16SC2);
-  map_float = map;
-  canvas_rows_for.assign(static_cast<std::size_t>(size.height) + 1, 0);
-  int need = 0;
-  for (int v = 0; v < size.height; ++v) {
-    const auto* row = map.ptr<cv::Vec2f>(v);
+  cv::Mat xy = map_xy.rowRange(remap_rows, rows);
+  cv::Mat frac = map_frac.rowRange(remap_rows, rows);
+  cv::convertMaps(map_float.rowRange(remap_rows, rows), cv::noArray(), xy, frac, CV_16SC2);
+  int need = canvas_rows_for[static_cast<std::size_t>(remap_rows)];
+  for (int v = remap_rows; v < rows; ++v) {
+    const auto* row = map_float.ptr<cv::Vec2f>(v);
     for (int u = 0; u < size.width; ++u) need = std::max(need, static_cast<int>(std::ceil(row[u][0])) + 2);
     canvas_rows_for[static_cast<std::size_t>(v) + 1] = std::min(need, canvas_size.height);
   }
+  remap_rows = rows;
 }
 
 void Renderer::CameraData::build_noise(double sigma, std::uint64_t seed) {
@@ -274,7 +288,7 @@ Renderer::Renderer(const Scenario& scenario) : scenario_(scenario), params_(scen
                           std::to_string(c) + "; reduce the coefficients");
     }
     cam->fit_canvas();
-    cam->build_remap();
+    cam->allocate_remap();
     if (params_.noise_sigma > 0.0) cam->build_noise(params_.noise_sigma, 0x5EED0000ULL + c);
     cam->build_vignette(params_.vignetting);
     cam->canvas.create(cam->canvas_size.width, cam->canvas_size.height, CV_8UC3);  // transposed
@@ -389,6 +403,7 @@ void Renderer::start_frame(const Pose& pose, int camera, const Lighting& lightin
   CameraData::Frame& fr = cam.frame;
   const cv::Size size = cam.lens.image_size();
   fr.rows = rows <= 0 ? size.height : std::min(rows, size.height);
+  cam.build_remap(fr.rows);
   fr.canvas_rows = cam.canvas_rows_for[static_cast<std::size_t>(fr.rows)];
   const double heading = pose.heading_rad + cam.camera.heading_rad;
   fr.fwd = {std::cos(heading), std::sin(heading)};

@@ -122,6 +122,20 @@ TEST(Render, regions_drawn_on_demand_equal_the_whole_image_there) {
   }
 }
 
+TEST(Render, a_full_frame_after_top_rows_equals_a_full_frame_first) {
+  const Scenario s = lab();
+  Renderer top_first(s), full_first(s);  // the lens map is made row by row as frames first need the rows
+  cv::Mat a, b;
+  Rng r1(3), r2(3);
+  const Pose pose{2.0, 2.5, 0.4};
+  top_first.render(pose, 0, draw_lighting(s.render, r1), r1, a, 242);
+  Rng again(3);
+  top_first.render(pose, 0, draw_lighting(s.render, again), again, a);
+  full_first.render(pose, 0, draw_lighting(s.render, r2), r2, b);
+  EXPECT_EQ(cv::norm(a, b, cv::NORM_INF), 0.0);
+  EXPECT_GT(cv::norm(b.rowRange(300, 480), cv::NORM_L1), 0.0);  // the bottom rows are drawn
+}
+
 TEST(Render, the_lens_round_trip_is_exact) {
   const Scenario s = lab();
   const LensModel lens(s.cameras[0], s.render.lens);

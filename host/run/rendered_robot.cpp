@@ -1,6 +1,8 @@
 // Rendered-camera perception: each camera at the robot's pose, drawn where the pipeline reads, then the panels binned.
 #include "run/rendered_robot.hpp"
 
+#include <algorithm>
+
 #include "vision/overlay.hpp"
 #include "run/vision_app.hpp"
 
@@ -40,9 +42,12 @@ std::vector<cv::Mat> RenderedCameraRobot::annotated_frames() const {
   std::vector<cv::Mat> out;
   for (std::size_t c = 0; c < pipelines_.size(); ++c) {
     if (frame_[c].empty()) continue;
-    // What the pipeline read, on black.
+    // The rows the pipeline reads from, all drawn now (perceive() drew only the pixels it needed), the rest black.
+    const int rows = std::min(pipelines_[c].source_rows(), frame_[c].rows);
+    const cv::Rect top(0, 0, frame_[c].cols, rows);
+    renderer_.draw_region(static_cast<int>(c), top);
     cv::Mat shown(frame_[c].size(), frame_[c].type(), cv::Scalar(0, 0, 0));
-    for (const cv::Rect& r : renderer_.drawn(static_cast<int>(c))) frame_[c](r).copyTo(shown(r));
+    frame_[c](top).copyTo(shown(top));
     out.push_back(vision::draw_overlay(pipelines_[c], shown, found_[c]));
   }
   return out;

@@ -38,12 +38,14 @@ class RenderedCameraRobot final : public experiment::Robot, public view::CameraF
 
  private:
   world::World world_;
-  world::Renderer renderer_;
+  // mutable: annotated_frames() draws the rest of the top half of the last frames for the view (the pixels
+  // perceive() did not need; no random numbers are drawn, so the run is the same watched or not).
+  mutable world::Renderer renderer_;
   vision::VisionConfig config_;
   std::vector<vision::PanelPipeline> pipelines_;
   std::vector<std::vector<vision::PanelDetection>> found_;
   world::Rng rng_;
-  std::vector<cv::Mat> frame_;  // the last image of each camera
+  mutable std::vector<cv::Mat> frame_;  // the last image of each camera
   int size_ = 0;
   std::int64_t frames_ = 0;
 };

@@ -300,6 +300,41 @@ Renderer::~Renderer() = default;
 
 const LensModel& Renderer::lens(int camera) const { return cameras_.at(static_cast<std::size_t>(camera))->lens; }
 
+namespace {
+
+// The wall a ray from p along d (forward component 1) meets first: its index (-1: none), its depth in z (left
+// as it was when none is nearer).
+int first_wall(const std::vector<Wall>& walls, const Vec2& p, const Vec2& d, double& z) {
+  int hit = -1;
+  for (std::size_t w = 0; w < walls.size(); ++w) {
+    const Wall& wall = walls[w];
+    const double denom = dot(wall.inward_normal, d);
+    if (denom >= -1e-12) continue;
+    const double t = (dot(wall.inward_normal, p) - wall.offset_m) / -denom;
+    if (t < z) {
+      z = t;
+      hit = static_cast<int>(w);
+    }
+  }
+  return hit;
+}
+
+// The platform's patch in a column: the depths where its floor line is inside the disc (centre at -to_centre
+// from the camera), cut at the wall's depth; false where it has none.
+bool platform_depths(const Vec2& to_centre, double radius, const Vec2& d, double z_wall, double& z_near, double& z_far) {
+  const double a = dot(d, d);
+  const double b = 2.0 * dot(to_centre, d);
+  const double c = dot(to_centre, to_centre) - radius * radius;
+  const double disc = b * b - 4.0 * a * c;
+  if (!(disc > 0.0)) return false;
+  const double sq = std::sqrt(disc);
+  z_far = std::min((-b + sq) / (2.0 * a), z_wall);
+  z_near = (-b - sq) / (2.0 * a);
+  return z_far > 0.0 && z_far > z_near;
+}
+
+}  // namespace
+
 void Renderer::render_columns(CameraData& cam, int col_lo, int col_hi, int row_lo, int row_hi) {
   if (row_hi <= row_lo) return;
   const Vec2 fwd = cam.frame.fwd;
@@ -327,17 +362,7 @@ void Renderer::render_columns(CameraData& cam, int col_lo, int col_hi, int row_l
     const double xn = (i - cam.origin_x) / f;
     const Vec2 d = fwd + xn * right;  // forward component 1: the ray parameter is the depth
     double z = std::numeric_limits<double>::infinity();
-    int hit = -1;
-    for (std::size_t w = 0; w < scenario_.walls.size(); ++w) {
-      const Wall& wall = scenario_.walls[w];
-      const double denom = dot(wall.inward_normal, d);
-      if (denom >= -1e-12) continue;
-      const double t = (dot(wall.inward_normal, p) - wall.offset_m) / -denom;
-      if (t < z) {
-        z = t;
-        hit = static_cast<int>(w);
-      }
-    }
+    const int hit = first_wall(scenario_.walls, p, d, z);
     col.start(background);
     if (hit >= 0 && z > 1e-6) {
       const Wall& wall = scenario_.walls[static_cast<std::size_t>(hit)];
@@ -361,19 +386,11 @@ void Renderer::render_columns(CameraData& cam, int col_lo, int col_hi, int row_l
         col.then(row_of(panel->bottom_m, z), wall_colour);
       }
       col.then(row_of(0.0, z), floor_colour);
-      // The platform's patch: depths where this column's floor line is inside the disc.
-      const double a = dot(d, d);
-      const double b = 2.0 * dot(to_centre, d);
-      const double c = dot(to_centre, to_centre) - radius * radius;
-      const double disc = b * b - 4.0 * a * c;
-      if (disc > 0.0) {
-        const double sq = std::sqrt(disc);
-        const double z_far = std::min((-b + sq) / (2.0 * a), z);
-        const double z_near = (-b - sq) / (2.0 * a);
-        if (z_far > 0.0 && z_far > z_near) {
-          col.then(row_of(0.0, z_far), patch_colour);
-          if (z_near > 0.0) col.then(row_of(0.0, z_near), floor_colour);
-        }
+      double z_near = 0.0;
+      double z_far = 0.0;
+      if (platform_depths(to_centre, radius, d, z, z_near, z_far)) {
+        col.then(row_of(0.0, z_far), patch_colour);
+        if (z_near > 0.0) col.then(row_of(0.0, z_near), floor_colour);
       }
     }
     if (cast_hi <= cast_lo) {

@@ -12,6 +12,7 @@
 #include "report/report.hpp"
 #include "run/journal.hpp"
 #include "run/run_options.hpp"
+#include "run/sweep_grid.hpp"
 #include "run/trial_engine.hpp"
 #include "sim/world/kinematics.hpp"
 
@@ -27,63 +28,43 @@ struct SweepArgs {
   JournalOptions journal;
 };
 
-struct Axis {
-  std::string name;
-  std::vector<std::string> values;
-};
-
-std::vector<Axis> parse_grid(const std::vector<std::string>& specs) {
-  std::vector<Axis> axes;
-  for (const std::string& spec : specs) {
-    const auto eq = spec.find('=');
-    if (eq == std::string::npos || eq == 0 || eq + 1 == spec.size()) {
-      throw UsageError("--grid " + spec + ": expected NAME=V1,V2,...");
-    }
-    Axis a{spec.substr(0, eq), {}};
-    std::stringstream vs(spec.substr(eq + 1));
-    for (std::string v; std::getline(vs, v, ',');) {
-      if (v.empty()) throw UsageError("--grid " + spec + ": empty value");
-      a.values.push_back(v);
-    }
-    RunOptions probe;
-    for (const std::string& v : a.values) {
-      try {
-        set_parameter(probe, a.name, v);
-      } catch (const std::invalid_argument& e) {
-        throw UsageError(std::string("--grid: ") + e.what());
-      }
-    }
-    axes.push_back(std::move(a));
-  }
-  return axes;
+// One grid point's result, as sweep.json and --json have it.
+nlohmann::json point_json(const std::vector<Axis>& axes, const GridPoint& pt, const world::Scenario& sc, const RunResult& r) {
+  nlohmann::json row = {{"point", pt.slug}, {"floor", floor_json(sc)}};
+  for (std::size_t k = 0; k < axes.size(); ++k) row[axes[k].name] = pt.values[k];
+  if (r.evaluation) row["evaluation"] = experiment::to_json(*r.evaluation);
+  if (r.untrained) row["untrained"] = experiment::to_json(*r.untrained);
+  return row;
 }
 
+// The table: a column per axis, then the evaluation, the untrained evaluation and the floor.
+void print_sweep(const std::vector<Axis>& axes, const std::vector<GridPoint>& grid, const std::vector<RunResult>& results,
+                 const std::vector<double>& floors) {
+  std::vector<int> widths;
+  for (const Axis& ax : axes) {
+    std::size_t w = ax.name.size();
+    for (const std::string& v : ax.values) w = std::max(w, v.size());
+    widths.push_back(static_cast<int>(w + 2));
+  }
+  for (std::size_t k = 0; k < axes.size(); ++k) std::printf("%-*s", widths[k], axes[k].name.c_str());
+  std::printf("%-22s %-10s %-8s %-22s %s\n", "moves [95% CI]", "not found", "solved", "untrained", "floor");
+  for (std::size_t i = 0; i < grid.size(); ++i) {
+    const RunResult& r = results[i];
+    for (std::size_t k = 0; k < axes.size(); ++k) std::printf("%-*s", widths[k], grid[i].values[k].c_str());
+    std::printf("%-22s %-10s %-8s %-22s %.2f\n", moves_with_ci(*r.evaluation).c_str(), not_found(*r.evaluation).c_str(),
+                (std::to_string(static_cast<int>(100.0 * r.evaluation->solved_all_share + 0.5)) + "%").c_str(),
+                r.untrained ? moves_with_ci(*r.untrained).c_str() : "-", floors[i]);
+  }
+}
+
+// The grid run (journaled; a shard runs its slice and stops), its results written, then the table or the JSON.
 int sweep(const SweepArgs& a) {
   const std::vector<Axis> axes = parse_grid(a.grid);
   if (axes.empty()) throw UsageError("sweep: give at least one --grid NAME=V1,V2,...");
-  std::size_t points = 1;
-  for (const Axis& ax : axes) points *= ax.values.size();
   const std::filesystem::path folder = journaled_folder(a.journal, a.out, "sweep");
-  // The grid points, the last axis varying fastest; each is one cell of the journaled run.
+  const std::vector<GridPoint> grid = expand_grid(a.base, axes);
   std::vector<RunOptions> cells;
-  std::vector<std::string> slugs;
-  std::vector<std::vector<std::string>> values_of;
-  for (std::size_t i = 0; i < points; ++i) {
-    RunOptions o = a.base;
-    std::size_t rest = i;
-    std::string slug;
-    std::vector<std::string> values;
-    for (auto ax = axes.rbegin(); ax != axes.rend(); ++ax) {
-      const std::string& v = ax->values[rest % ax->values.size()];
-      rest /= ax->values.size();
-      set_parameter(o, ax->name, v);
-      values.insert(values.begin(), v);
-    }
-    for (std::size_t k = 0; k < axes.size(); ++k) slug += (k ? "-" : "") + axes[k].name + values[k];
-    cells.push_back(o);
-    slugs.push_back(slug);
-    values_of.push_back(values);
-  }
+  for (const GridPoint& pt : grid) cells.push_back(pt.options);
   TrialEngine engine(folder, a.journal, "sweep");
   const auto results = engine.run("cells", cells, "  sweep");
   if (!results) {
@@ -96,35 +77,13 @@ int sweep(const SweepArgs& a) {
     }
     return 0;
   }
-  std::vector<int> widths;
-  for (const Axis& ax : axes) {
-    std::size_t w = ax.name.size();
-    for (const std::string& v : ax.values) w = std::max(w, v.size());
-    widths.push_back(static_cast<int>(w + 2));
-  }
-  if (!a.json) {
-    for (std::size_t k = 0; k < axes.size(); ++k) std::printf("%-*s", widths[k], axes[k].name.c_str());
-    std::printf("%-22s %-10s %-8s %-22s %s\n", "moves [95% CI]", "not found", "solved", "untrained", "floor");
-  }
   nlohmann::json rows = nlohmann::json::array();
-  for (std::size_t i = 0; i < points; ++i) {
-    const RunOptions& o = cells[i];
-    const Prepared& p = engine.prepared(o);
-    const world::Scenario& sc = p.scenario.scenario;
-    const RunResult& r = (*results)[i];
-    const std::vector<std::string>& values = values_of[i];
-    TrialEngine::write_results(folder / slugs[i], r, run_extra(o, p));
-    nlohmann::json row = {{"point", slugs[i]}, {"floor", floor_json(sc)}};
-    for (std::size_t k = 0; k < axes.size(); ++k) row[axes[k].name] = values[k];
-    if (r.evaluation) row["evaluation"] = experiment::to_json(*r.evaluation);
-    if (r.untrained) row["untrained"] = experiment::to_json(*r.untrained);
-    rows.push_back(row);
-    if (!a.json) {
-      for (std::size_t k = 0; k < values.size(); ++k) std::printf("%-*s", widths[k], values[k].c_str());
-      std::printf("%-22s %-10s %-8s %-22s %.2f\n", moves_with_ci(*r.evaluation).c_str(), not_found(*r.evaluation).c_str(),
-                  (std::to_string(static_cast<int>(100.0 * r.evaluation->solved_all_share + 0.5)) + "%").c_str(),
-                  r.untrained ? moves_with_ci(*r.untrained).c_str() : "-", world::floor_mean_moves(sc));
-    }
+  std::vector<double> floors;
+  for (std::size_t i = 0; i < grid.size(); ++i) {
+    const Prepared& p = engine.prepared(grid[i].options);
+    TrialEngine::write_results(folder / grid[i].slug, (*results)[i], run_extra(grid[i].options, p));
+    rows.push_back(point_json(axes, grid[i], p.scenario.scenario, (*results)[i]));
+    floors.push_back(world::floor_mean_moves(p.scenario.scenario));
   }
   std::filesystem::create_directories(folder);
   write_file_atomically(folder / "sweep.json", rows.dump(2) + "\n");
@@ -132,6 +91,7 @@ int sweep(const SweepArgs& a) {
   if (a.json) {
     cli::print_json(rows);
   } else {
+    print_sweep(axes, grid, *results, floors);
     std::printf("run folder: %s\n", folder.string().c_str());
   }
   return 0;

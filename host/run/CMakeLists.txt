@@ -9,7 +9,7 @@ target_link_libraries(wmaze_run_vision PUBLIC wmaze_render wmaze_vision wmaze_ca
 wmaze_warnings(wmaze_run_vision)
 
 if(TARGET wmaze_experiment AND TARGET wmaze_world AND TARGET wmaze_learn AND TARGET wmaze_report)
-  add_library(wmaze_run STATIC run_options.cpp som_cache.cpp som_seeds.cpp journal.cpp trial_engine.cpp merge.cpp live_view.cpp
+  add_library(wmaze_run STATIC run_options.cpp sweep_grid.cpp som_cache.cpp som_seeds.cpp journal.cpp trial_engine.cpp merge.cpp live_view.cpp
     rendered_robot.cpp)
   target_include_directories(wmaze_run PUBLIC ${PROJECT_SOURCE_DIR}/host ${PROJECT_SOURCE_DIR})
   target_link_libraries(wmaze_run PUBLIC wmaze_experiment wmaze_learn wmaze_world wmaze_report wmaze_run_vision

@@ -8,7 +8,8 @@
 #include <cerrno>
 #include <csignal>
 #include <cstring>
-#include <iostream>
+#include <cstdio>
+#include <iostream>  // std::cin: the conform prompt
 #include <fstream>
 #include <map>
 #include <memory>
@@ -16,6 +17,7 @@
 #include <vector>
 
 #include "capture.hpp"
+#include "cli/output.hpp"
 #include "cli/number_options.hpp"
 #include "cli/parse.hpp"
 #include "cli/version.hpp"
@@ -43,7 +45,7 @@ void pump(int fd, CaptureDecoder& decoder, int gap_ms, std::size_t max_events) {
   std::vector<std::uint8_t> buf(4096);
   for (;;) {
     pollfd p{fd, POLLIN, 0};
-    std::cout.flush();  // what is decoded shows before we wait, without a write per line
+    std::fflush(stdout);  // what is decoded shows before we wait, without a write per line
     const int ready = ::poll(&p, 1, decoder.idle() || gap_ms <= 0 ? -1 : gap_ms);
     if (ready < 0) {
       if (errno == EINTR) continue;
@@ -75,10 +77,12 @@ std::string hex_out(const std::vector<std::uint8_t>& bytes, bool spaced) {
 
 bool ask_to_move(const std::string& target) {
   if (!::isatty(STDIN_FILENO)) return false;
-  std::cerr << "wmaze-proto conform: the moving checks drive the robot on " << target
-            << " (about 0.3 m forward, turns in place, up to 0.2 m/s; the watchdog check lets it run 2 s without "
-               "commands).\nClear 1 m around it and keep the e-stop at hand. Run them? [y/N] "
-            << std::flush;
+  std::fprintf(stderr,
+               "wmaze-proto conform: the moving checks drive the robot on %s (about 0.3 m forward, turns in place, up "
+               "to 0.2 m/s; the watchdog check lets it run 2 s without commands).\nClear 1 m around it and keep the "
+               "e-stop at hand. Run them? [y/N] ",
+               target.c_str());
+  std::fflush(stderr);
   std::string answer;
   std::getline(std::cin, answer);
   return answer == "y" || answer == "Y" || answer == "yes";
@@ -95,8 +99,8 @@ int run_conform(wmaze::proto::ConformOptions o, bool json, bool yes, bool ir, bo
                           : "moving checks need --yes (no terminal to confirm them on)";
     o.confirm_motion = [terminal, target = o.target] {
       if (!terminal) {
-        std::cerr << "wmaze-proto conform: no terminal to confirm the moving checks on: skipped (give --yes to run "
-                     "them, or --safe)\n";
+        std::fprintf(stderr, "wmaze-proto conform: no terminal to confirm the moving checks on: skipped (give --yes "
+                             "to run them, or --safe)\n");
         return false;
       }
       return ask_to_move(target);
@@ -109,16 +113,20 @@ int run_conform(wmaze::proto::ConformOptions o, bool json, bool yes, bool ir, bo
     o.trace = [&trace](const Json& j) { *trace << j.dump() << '\n'; };
   }
   if (!json) {
-    std::cout << "wmaze-proto conform " << o.target << (o.safe ? " (--safe)" : "") << "\n" << std::flush;
-    o.on_result = [](const wmaze::proto::CheckResult& c) { std::cout << wmaze::proto::format_check(c) << std::flush; };
+    std::printf("wmaze-proto conform %s%s\n", o.target.c_str(), o.safe ? " (--safe)" : "");
+    std::fflush(stdout);
+    o.on_result = [](const wmaze::proto::CheckResult& c) {
+      std::fputs(wmaze::proto::format_check(c).c_str(), stdout);
+      std::fflush(stdout);
+    };
   }
   const wmaze::proto::ConformReport report = wmaze::proto::run_conformance(o);
   if (json) {
-    std::cout << wmaze::proto::report_json(report).dump(2) << '\n';
+    wmaze::cli::print_json(wmaze::proto::report_json(report));
   } else {
     if (!report.name.empty())
-      std::cout << "identity: " << report.name << ", " << report.robot_class << ", " << report.subclass << "\n";
-    std::cout << wmaze::proto::format_summary(report);
+      std::printf("identity: %s, %s, %s\n", report.name.c_str(), report.robot_class.c_str(), report.subclass.c_str());
+    std::fputs(wmaze::proto::format_summary(report).c_str(), stdout);
   }
   return report.failed() ? 1 : 0;
 }
@@ -258,7 +266,7 @@ int run_commands() {
     j["arg"] = wmaze::protocol::arg_kind_name(info.arg);
     if (*info.unit != '\0') j["unit"] = info.unit;
     j["meaning"] = info.meaning;
-    std::cout << j.dump() << '\n';
+    std::printf("%s\n", j.dump().c_str());
   }
   return 0;
 }
@@ -266,13 +274,13 @@ int run_commands() {
 int run_encode(const EncodeCommand& e) {
   const auto bytes = e.from == "robot" ? wmaze::proto::encode_robot_words(e.name, e.args)
                                        : wmaze::proto::encode_command_words(e.name, e.args, {e.player, e.with_nul});
-  std::cout << hex_out(bytes, e.spaced) << '\n';
+  std::printf("%s\n", hex_out(bytes, e.spaced).c_str());
   return 0;
 }
 
 int run_decode(const DecodeCommand& d) {
   const Direction direction = d.from == "robot" ? Direction::kRobot : d.from == "host" ? Direction::kHost : Direction::kAuto;
-  CaptureDecoder decoder(direction, [](const Json& j) { std::cout << j << '\n'; });  // streamed: a long span makes a long line
+  CaptureDecoder decoder(direction, [](const Json& j) { std::printf("%s\n", j.dump().c_str()); });
   const bool from_stdin = d.hex_words.empty() || (d.hex_words.size() == 1 && d.hex_words[0] == "-");
   if (!d.device.empty()) {
     if (!d.hex_words.empty()) throw UsageError("decode: give either hex bytes or --device, not both");
@@ -292,7 +300,7 @@ int run_decode(const DecodeCommand& d) {
     decoder.feed(bytes);
     decoder.finish();
   }
-  if (d.summary) std::cout << Json{{"summary", wmaze::proto::counters_json(decoder.counters())}}.dump() << '\n';
+  if (d.summary) std::printf("%s\n", Json{{"summary", wmaze::proto::counters_json(decoder.counters())}}.dump().c_str());
   return 0;
 }
 
@@ -320,23 +328,26 @@ int main(int argc, char** argv) {
     if (*conform.app) return run_conform(conform.options, conform.json, conform.yes, conform.ir, conform.arcos, conform.trace);
     if (*sniff.app) {
       std::signal(SIGPIPE, SIG_IGN);
-      return wmaze::proto::run_sniff(sniff.options, [](const Json& j) { std::cout << j.dump() << std::endl; });
+      return wmaze::proto::run_sniff(sniff.options, [](const Json& j) {
+        std::printf("%s\n", j.dump().c_str());
+        std::fflush(stdout);
+      });
     }
     if (*commands) return run_commands();
     if (*layout.app) {
-      for (const auto& row : wmaze::proto::layout_rows(layout.name)) std::cout << row.dump() << '\n';
+      for (const auto& row : wmaze::proto::layout_rows(layout.name)) std::printf("%s\n", row.dump().c_str());
       return 0;
     }
     if (*encode.app) return run_encode(encode);
     return run_decode(decode);
   } catch (const wmaze::io::IoError& e) {
-    std::cerr << "wmaze-proto: " << e.what() << '\n';
+    std::fprintf(stderr, "wmaze-proto: %s\n", e.what());
     return kUsageExit;
   } catch (const UsageError& e) {
-    std::cerr << "wmaze-proto: " << e.what() << '\n';
+    std::fprintf(stderr, "wmaze-proto: %s\n", e.what());
     return kUsageExit;
   } catch (const std::exception& e) {
-    std::cerr << "wmaze-proto: " << e.what() << '\n';
+    std::fprintf(stderr, "wmaze-proto: %s\n", e.what());
     return 1;
   }
 }

@@ -2,7 +2,7 @@
 #include "run/vision_app.hpp"
 
 #include <cmath>
-#include <iostream>
+#include <cstdio>
 #include <numbers>
 #include <sstream>
 
@@ -87,23 +87,23 @@ int guarded(const std::function<int()>& body) {
   try {
     return body();
   } catch (const VisionInputError& e) {
-    std::cerr << "wmaze: " << e.what() << '\n';
+    std::fprintf(stderr, "wmaze: %s\n", e.what());
   } catch (const world::ScenarioError& e) {
-    std::cerr << "wmaze: " << e.what() << '\n';
+    std::fprintf(stderr, "wmaze: %s\n", e.what());
   } catch (const vision::CalibrationError& e) {
-    std::cerr << "wmaze: " << e.what() << '\n';
+    std::fprintf(stderr, "wmaze: %s\n", e.what());
   } catch (const vision::VisionConfigError& e) {
-    std::cerr << "wmaze: " << e.what() << '\n';
+    std::fprintf(stderr, "wmaze: %s\n", e.what());
   } catch (const nlohmann::json::exception& e) {
-    std::cerr << "wmaze: malformed truth file: " << e.what() << '\n';
+    std::fprintf(stderr, "wmaze: malformed truth file: %s\n", e.what());
   } catch (const io::ImageError& e) {
-    std::cerr << "wmaze: " << e.what() << '\n';
+    std::fprintf(stderr, "wmaze: %s\n", e.what());
   } catch (const io::CameraError& e) {
-    std::cerr << "wmaze: " << e.what() << '\n';
+    std::fprintf(stderr, "wmaze: %s\n", e.what());
     return 1;  // the device, not the command line
   } catch (const cv::Exception& e) {
     // OpenCV's own text names its source files; the function is the most a user can act on.
-    std::cerr << "wmaze: OpenCV could not process the input (in " << e.func << ")\n";
+    std::fprintf(stderr, "wmaze: OpenCV could not process the input (in %s)\n", e.func.c_str());
     return 1;
   }
   return 2;

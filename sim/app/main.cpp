@@ -8,7 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
-#include <iostream>
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -252,7 +252,8 @@ void run_simulator(wmaze::sim::SimOptions o, const std::string& status_file, wma
     std::ofstream(tmp) << status << '\n';
     fs::rename(tmp, status_file);
   }
-  std::cout << status << std::endl;
+  std::printf("%s\n", status.c_str());
+  std::fflush(stdout);
   sim.run(g_stop);
 }
 
@@ -274,7 +275,7 @@ int main(int argc, char** argv) {
   try {
     o = sim_options(args);
   } catch (const UsageError& e) {
-    std::cerr << "wmaze-sim: " << e.what() << '\n';
+    std::fprintf(stderr, "wmaze-sim: %s\n", e.what());
     return 2;
   }
   // The view first: an address that cannot be used is bad input (exit code 2), found before any pty is made.
@@ -285,14 +286,14 @@ int main(int argc, char** argv) {
     try {
       view = std::make_unique<wmaze::sim::SimView>(args.view, o.scenario, command);
     } catch (const std::exception& e) {
-      std::cerr << "wmaze-sim: " << e.what() << '\n';
+      std::fprintf(stderr, "wmaze-sim: %s\n", e.what());
       return 2;
     }
   }
   try {
     run_simulator(std::move(o), args.status_file, view.get());
   } catch (const std::exception& e) {
-    std::cerr << "wmaze-sim: " << e.what() << '\n';
+    std::fprintf(stderr, "wmaze-sim: %s\n", e.what());
     return 1;
   }
   return 0;

@@ -107,195 +107,146 @@ inline bool FrameDecoder::checksum_matches(unsigned start, unsigned end) const n
   return (sum & 0xFFFF) == received;
 }
 
-// On the host everything of a Pass is inlined into step(), so that its members are registers, not memory (left
-// to itself GCC kept them in memory: 1.4-2.7x slower on bench_protocol). On the Cortex-M images the compiler
-// decides: forced, the IR image's 8 KB of flash overflowed by 216 bytes.
-#if defined(__arm__) && !defined(__aarch64__)
-#define WMAZE_PASS_INLINE inline
-#else
-#define WMAZE_PASS_INLINE [[gnu::always_inline]] inline
-#endif
-
-// One call of step(): the decoder's positions, state and pending span in locals, written back on leaving, so that
-// stores to the counters and to `e` do not make the compiler reload them. The pending span's bytes added in this
-// call (`unsynced`) reach the counters when the span goes out or the call ends, so a run of rejections of one
-// cause is additions in registers, not in memory.
-class FrameDecoder::Pass {
- public:
-  WMAZE_PASS_INLINE Pass(FrameDecoder& d, DecoderEvent& e) noexcept
-      : d_(d), e_(e), head_(d.head_), cursor_(d.cursor_), start_(d.start_), end_(d.end_), garbage_(d.garbage_),
-        state_(d.state_), pending_(d.pending_bytes_), pending_cause_(d.pending_cause_) {}
-
-  WMAZE_PASS_INLINE ~Pass() {
-    d_.cursor_ = static_cast<Index>(cursor_);
-    d_.start_ = static_cast<Index>(start_);
-    d_.end_ = static_cast<Index>(end_);
-    d_.garbage_ = garbage_;
-    d_.state_ = state_;
+// Each state falls through to the next while the bytes it needs are already in the window, and a rejection
+// that only extends the pending span goes straight on to the next candidate: FA FB CC repeated takes one call
+// per candidate and reports nothing until it ends. The positions are worked on in locals, written back on
+// leaving, so that stores to the counters and to `e` do not make the compiler reload them.
+bool FrameDecoder::step(DecoderEvent& e, bool ended) noexcept {
+  static_assert(kHeaderBytes == 3 && kMaxCount < kSync1);
+  const unsigned head = head_;
+  unsigned cursor = cursor_;
+  unsigned start = start_;
+  unsigned end = end_;
+  std::uint32_t garbage = garbage_;
+  State state = state_;
+  // The pending span too: its bytes added in this call (`unsynced`) reach the counters when the span goes out
+  // or the call ends, so a run of rejections of one cause is additions in registers, not in memory.
+  std::uint32_t pending = pending_bytes_;
+  RejectCause pending_cause = pending_cause_;
+  std::uint32_t unsynced = 0;
+  auto sync_pending = [&] {
+    counters_.rejected_bytes[static_cast<std::size_t>(pending_cause)] += unsynced;
+    unsynced = 0;
+  };
+  auto take_pending = [&] {
+    if (pending == 0) return false;
     sync_pending();
-    d_.pending_bytes_ = pending_;
-    d_.pending_cause_ = pending_cause_;
-  }
-  Pass(const Pass&) = delete;
-  Pass& operator=(const Pass&) = delete;
-
-  // Each state falls through to the next while the bytes it needs are already in the window, and a rejection
-  // that only extends the pending span goes straight on to the next candidate: FA FB CC repeated takes one call
-  // per candidate and reports nothing until it ends.
-  WMAZE_PASS_INLINE bool run(bool ended) noexcept {
-    for (;;) {
-      Go go = Go::kOn;
-      switch (state_) {
-        case State::kHunt:
-          if ((go = hunt()) != Go::kOn) break;
-          [[fallthrough]];
-        case State::kExpectSync2:
-          if ((go = expect_sync2()) != Go::kOn) break;
-          [[fallthrough]];
-        case State::kCount:
-          if ((go = count()) != Go::kOn) break;
-          [[fallthrough]];
-        case State::kWhole:
-          if ((go = whole()) != Go::kOn) break;
-          [[fallthrough]];
-        case State::kGood:
-          go = good();
-          break;
-      }
-      if (go == Go::kEvent) return true;
-      if (go == Go::kAgain) continue;
-      // The window has run out in `state_`.
-      if (!ended) return false;
-      if (state_ == State::kHunt) return end_garbage() || take_pending();
-      if (reject(d_.cut_cause_, start_ + 1, head_)) return true;
-    }
-  }
-
- private:
-  // What a state did: go on to the next state (kOn), look at the state again (kAgain), the window ran out (kOut),
-  // or `e` holds an event (kEvent).
-  enum class Go : std::uint8_t { kOn, kAgain, kOut, kEvent };
-
-  WMAZE_PASS_INLINE Go hunt() noexcept {
-    if (cursor_ == head_) return Go::kOut;
-    if (d_.buffer_[cursor_] != kSync1) {
-      ++garbage_;
-      ++cursor_;
-      return Go::kAgain;
-    }
-    start_ = cursor_++;
-    state_ = State::kExpectSync2;
-    return end_garbage() ? Go::kEvent : Go::kOn;
-  }
-
-  WMAZE_PASS_INLINE Go expect_sync2() noexcept {
-    if (cursor_ == head_) return Go::kOut;
-    if (d_.buffer_[cursor_++] != kSync2) return reject(RejectCause::kBadHeader, start_ + 1, cursor_) ? Go::kEvent : Go::kAgain;
-    state_ = State::kCount;
-    return Go::kOn;
-  }
-
-  WMAZE_PASS_INLINE Go count() noexcept {
-    if (cursor_ == head_) return Go::kOut;
-    const unsigned count = d_.buffer_[cursor_++];
-    if (count < kMinCount || count > kMaxCount) {
-      return reject(RejectCause::kBadCount, start_ + 2, cursor_) ? Go::kEvent : Go::kAgain;
-    }
-    end_ = static_cast<unsigned>(start_ + kHeaderBytes + count);
-    state_ = State::kWhole;
-    return Go::kOn;
-  }
-
-  // A bad candidate whose rescan begins with a whole valid header (FA FB CC repeated) goes straight on to that
-  // candidate's checksum; anything else is hunted for as usual.
-  WMAZE_PASS_INLINE Go whole() noexcept {
-    for (;;) {
-      if (head_ < end_) return Go::kOut;
-      if (d_.checksum_matches(start_, end_)) break;
-      if (reject(RejectCause::kBadChecksum, start_ + 3, end_)) return Go::kEvent;  // past FB and a count (< FA)
-      const unsigned next = cursor_;
-      if (next + 2 >= head_ || d_.buffer_[next] != kSync1 || d_.buffer_[next + 1] != kSync2) return Go::kAgain;
-      const unsigned count = d_.buffer_[next + 2];
-      if (count < kMinCount || count > kMaxCount) return Go::kAgain;
-      start_ = next;
-      cursor_ = static_cast<unsigned>(next + kHeaderBytes);
-      end_ = static_cast<unsigned>(next + kHeaderBytes + count);
-      state_ = State::kWhole;
-    }
-    state_ = State::kGood;
-    return take_pending() ? Go::kEvent : Go::kOn;
-  }
-
-  WMAZE_PASS_INLINE Go good() noexcept {
-    const std::size_t length = end_ - start_;
-    ++d_.counters_.frames;
-    d_.counters_.frame_bytes += static_cast<std::uint32_t>(length);
-    e_ = {DecoderEvent::Kind::kFrame, RejectCause::kGarbage, length, std::span<const std::uint8_t>(&d_.buffer_[start_], length)};
-    cursor_ = end_;
-    state_ = State::kHunt;
-    return Go::kEvent;
-  }
-
-  WMAZE_PASS_INLINE void sync_pending() noexcept {
-    d_.counters_.rejected_bytes[static_cast<std::size_t>(pending_cause_)] += unsynced_;
-    unsynced_ = 0;
-  }
-
-  WMAZE_PASS_INLINE bool take_pending() noexcept {
-    if (pending_ == 0) return false;
-    sync_pending();
-    e_ = {DecoderEvent::Kind::kRejected, pending_cause_, pending_, {}};
-    pending_ = 0;
+    e = {DecoderEvent::Kind::kRejected, pending_cause, pending, {}};
+    pending = 0;
     return true;
-  }
-
+  };
   // Rejected bytes join the pending span when of its cause, else push it out into `e` (true) and become it.
-  WMAZE_PASS_INLINE bool add_rejected(RejectCause cause, std::uint32_t bytes) noexcept {
-    if (pending_ != 0 && pending_cause_ == cause) {
-      pending_ += bytes;
-      unsynced_ += bytes;
+  auto add_rejected = [&](RejectCause cause, std::uint32_t bytes) {
+    if (pending != 0 && pending_cause == cause) {
+      pending += bytes;
+      unsynced += bytes;
       return false;
     }
     const bool out = take_pending();
-    ++d_.counters_.rejected_spans[static_cast<std::size_t>(cause)];
-    pending_cause_ = cause;
-    pending_ = bytes;
-    unsynced_ = bytes;
+    ++counters_.rejected_spans[static_cast<std::size_t>(cause)];
+    pending_cause = cause;
+    pending = bytes;
+    unsynced = bytes;
     return out;
-  }
-
-  // Rejects the candidate [start, extent_end) up to its next FA at or after `from`, where hunting resumes (the
-  // bytes before `from` are known not to be FA).
-  WMAZE_PASS_INLINE bool reject(RejectCause cause, unsigned from, unsigned extent_end) noexcept {
+  };
+  // Rejects the candidate [start, extent_end) up to its next FA at or after `from`, where hunting resumes
+  // (the bytes before `from` are known not to be FA).
+  auto reject = [&](RejectCause cause, unsigned from, unsigned extent_end) {
     unsigned keep = from;
-    while (keep < extent_end && d_.buffer_[keep] != kSync1) ++keep;
-    cursor_ = keep;
-    state_ = State::kHunt;
-    return add_rejected(cause, keep - start_);
-  }
-
-  WMAZE_PASS_INLINE bool end_garbage() noexcept {
-    const std::uint32_t n = garbage_;
-    garbage_ = 0;
+    while (keep < extent_end && buffer_[keep] != kSync1) ++keep;
+    cursor = keep;
+    state = State::kHunt;
+    return add_rejected(cause, keep - start);
+  };
+  auto end_garbage = [&] {
+    const std::uint32_t n = garbage;
+    garbage = 0;
     return n != 0 && add_rejected(RejectCause::kGarbage, n);
-  }
-
-  FrameDecoder& d_;
-  DecoderEvent& e_;
-  const unsigned head_;
-  unsigned cursor_;
-  unsigned start_;
-  unsigned end_;
-  std::uint32_t garbage_;
-  State state_;
-  std::uint32_t pending_;
-  RejectCause pending_cause_;
-  std::uint32_t unsynced_ = 0;
-};
-
-bool FrameDecoder::step(DecoderEvent& e, bool ended) noexcept {
-  static_assert(kHeaderBytes == 3 && kMaxCount < kSync1);
-  return Pass(*this, e).run(ended);
+  };
+  const bool event = [&] {
+    for (;;) {
+      switch (state) {
+        case State::kHunt:
+          if (cursor == head) break;
+          if (buffer_[cursor] != kSync1) {
+            ++garbage;
+            ++cursor;
+            continue;
+          }
+          start = cursor++;
+          state = State::kExpectSync2;
+          if (end_garbage()) return true;
+          [[fallthrough]];
+        case State::kExpectSync2:
+          if (cursor == head) break;
+          if (buffer_[cursor++] != kSync2) {
+            if (reject(RejectCause::kBadHeader, start + 1, cursor)) return true;
+            continue;
+          }
+          state = State::kCount;
+          [[fallthrough]];
+        case State::kCount: {
+          if (cursor == head) break;
+          const unsigned count = buffer_[cursor++];
+          if (count < kMinCount || count > kMaxCount) {
+            if (reject(RejectCause::kBadCount, start + 2, cursor)) return true;
+            continue;
+          }
+          end = static_cast<unsigned>(start + kHeaderBytes + count);
+          state = State::kWhole;
+          [[fallthrough]];
+        }
+        case State::kWhole: {
+          // A bad candidate whose rescan begins with a whole valid header (FA FB CC repeated) goes straight on to
+          // that candidate's checksum; anything else is hunted for as usual.
+          bool good = false;
+          for (;;) {
+            if (head < end) goto window_out;
+            if (checksum_matches(start, end)) {
+              good = true;
+              break;
+            }
+            if (reject(RejectCause::kBadChecksum, start + 3, end)) return true;  // past FB and a count (< FA)
+            const unsigned next = cursor;
+            if (next + 2 >= head || buffer_[next] != kSync1 || buffer_[next + 1] != kSync2) break;
+            const unsigned count = buffer_[next + 2];
+            if (count < kMinCount || count > kMaxCount) break;
+            start = next;
+            cursor = static_cast<unsigned>(next + kHeaderBytes);
+            end = static_cast<unsigned>(next + kHeaderBytes + count);
+            state = State::kWhole;
+          }
+          if (!good) continue;
+          state = State::kGood;
+        }
+          if (take_pending()) return true;
+          [[fallthrough]];
+        case State::kGood: {
+          const std::size_t length = end - start;
+          ++counters_.frames;
+          counters_.frame_bytes += static_cast<std::uint32_t>(length);
+          e = {DecoderEvent::Kind::kFrame, RejectCause::kGarbage, length, std::span<const std::uint8_t>(&buffer_[start], length)};
+          cursor = end;
+          state = State::kHunt;
+          return true;
+        }
+      }
+    window_out:
+      // The window has run out in `state`.
+      if (!ended) return false;
+      if (state == State::kHunt) return end_garbage() || take_pending();
+      if (reject(cut_cause_, start + 1, head)) return true;
+    }
+  }();
+  cursor_ = static_cast<Index>(cursor);
+  start_ = static_cast<Index>(start);
+  end_ = static_cast<Index>(end);
+  garbage_ = garbage;
+  state_ = state;
+  sync_pending();
+  pending_bytes_ = pending;
+  pending_cause_ = pending_cause;
+  return event;
 }
 
 }  // namespace wmaze::protocol

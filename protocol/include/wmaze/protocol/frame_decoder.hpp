@@ -153,7 +153,6 @@ class FrameDecoder {
   // Runs the machine over the bytes in the window until it has an event for `e` (true) or needs more input
   // (false). Once the input has `ended`, a candidate short of bytes is truncated, then the pending span goes.
   bool step(DecoderEvent& e, bool ended) noexcept;
-  class Pass;  // one call of step() (frame_decoder.cpp)
   // The sum (mod 2^16, in the low bits) of the pairs (b[q] << 8 | b[q + 1]) for q <= x, q = x mod 2, since
   // the first byte.
   unsigned pair_sum_through(unsigned x) const noexcept;
